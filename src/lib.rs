@@ -1,0 +1,4 @@
+//! MAGIC reborn: the frame engine, trial-file I/O and the Rhai macro layer
+//! of DREP Technical Memorandum 90-14's sensor-evaluation workflow.
+
+pub mod io;
