@@ -1,4 +1,5 @@
 //! MAGIC reborn: the frame engine, trial-file I/O and the Rhai macro layer
 //! of DREP Technical Memorandum 90-14's sensor-evaluation workflow.
 
+pub mod frames;
 pub mod io;

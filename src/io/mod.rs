@@ -7,6 +7,7 @@
 
 pub mod ascii;
 pub mod atomic;
+pub mod csv;
 pub mod mg2;
 
 use std::path::{Path, PathBuf};

@@ -1,0 +1,158 @@
+//! File commands: the engine side of `readi2`, `read`, `readcsv`, `writei2`
+//! and `writecsv`. Paths arrive resolved; which folders a script may touch is
+//! the script layer's business.
+
+use super::{frame_number, FrameError, FrameResult, Workspace};
+use crate::io::{self, IoError};
+use std::path::Path;
+
+impl Workspace {
+    /// `readi2 F file`: reads 2-byte counts into frame F, at most as many as
+    /// the point range holds, starting at its first point. The frame is
+    /// replaced: it ends at the last value read (so `examine F … n` counts
+    /// them); points before the range are zero.
+    pub fn readi2(&mut self, frame: i64, path: &Path) -> FrameResult<usize> {
+        let command = "readi2";
+        frame_number(command, frame)?;
+        let counts = io::mg2::read_i2(path).map_err(|source| FrameError::Io { command, source })?;
+        if counts.is_empty() {
+            return Err(FrameError::Io {
+                command,
+                source: IoError::Empty {
+                    path: path.to_path_buf(),
+                },
+            });
+        }
+        let values: Vec<f64> = counts.iter().map(|&c| c as f64).collect();
+        self.place(command, frame, &values)
+    }
+
+    /// `read F file`: reads ASCII numbers into frame F, placed as by `readi2`.
+    pub fn read(&mut self, frame: i64, path: &Path) -> FrameResult<usize> {
+        let command = "read";
+        frame_number(command, frame)?;
+        let values =
+            io::ascii::read_numbers(path).map_err(|source| FrameError::Io { command, source })?;
+        self.place(command, frame, &values)
+    }
+
+    /// `readcsv F file column`: reads one CSV column (by header name, or by
+    /// 1-based number) into frame F, placed as by `readi2`.
+    pub fn readcsv(&mut self, frame: i64, path: &Path, column: &CsvColumn) -> FrameResult<usize> {
+        let command = "readcsv";
+        frame_number(command, frame)?;
+        let values = io::csv::read_column(path, column)
+            .map_err(|source| FrameError::Io { command, source })?;
+        self.place(command, frame, &values)
+    }
+
+    /// `writei2 F file`: writes frame F over the range as 2-byte counts,
+    /// rounded; a value outside −32768..=32767 is an error, not clipped.
+    pub fn writei2(&self, frame: i64, path: &Path) -> FrameResult<()> {
+        let command = "writei2";
+        let values = self.values(command, frame)?;
+        if let Some(i) = values
+            .iter()
+            .position(|v| v.round() < i16::MIN as f64 || v.round() > i16::MAX as f64)
+        {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "point {} of frame {frame} is {}, outside the 2-byte range −32768..32767",
+                    self.range.first + i,
+                    values[i]
+                ),
+            });
+        }
+        io::mg2::write_i2(path, &io::mg2::to_counts(values))
+            .map_err(|source| FrameError::Io { command, source })
+    }
+
+    /// `writecsv file frames`: writes the frames over the range as CSV with a
+    /// header row `point,x,f<N>…`; x is the x labelling of the first frame.
+    pub fn writecsv(&self, path: &Path, frames: &[i64]) -> FrameResult<()> {
+        let command = "writecsv";
+        let table = self.table(command, frames)?;
+        io::csv::write_table(path, &table).map_err(|source| FrameError::Io { command, source })
+    }
+
+    /// The frames over the range as a table: point, x, then one column each.
+    pub fn table(&self, command: &'static str, frames: &[i64]) -> FrameResult<io::csv::Table> {
+        if frames.is_empty() {
+            return Err(FrameError::Invalid {
+                command,
+                message: "no frames given".into(),
+            });
+        }
+        let mut columns = Vec::with_capacity(frames.len());
+        for &f in frames {
+            columns.push(self.values(command, f)?);
+        }
+        let x_axis = self.frame(frames[0] as usize).expect("checked").x_axis;
+        let mut header = vec!["point".to_string(), "x".to_string()];
+        header.extend(frames.iter().map(|f| format!("f{f}")));
+        let rows = (self.range.first..=self.range.last)
+            .enumerate()
+            .map(|(i, p)| {
+                let mut row = vec![p as f64, x_axis.x(p)];
+                row.extend(columns.iter().map(|c| c[i]));
+                row
+            })
+            .collect();
+        Ok(io::csv::Table { header, rows })
+    }
+
+    fn place(&mut self, command: &'static str, frame: i64, values: &[f64]) -> FrameResult<usize> {
+        let n = values.len().min(self.range.len());
+        let mut data = vec![0.0; self.range.first - 1];
+        data.extend_from_slice(&values[..n]);
+        self.set_frame(command, frame, data)?;
+        Ok(n)
+    }
+}
+
+pub use io::csv::CsvColumn;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn read_places_values_and_counts_them() {
+        let dir = std::env::temp_dir().join(format!("frames-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mg2 = dir.join("a.mg2");
+        io::mg2::write_i2(&mg2, &[5, -7, 9]).unwrap();
+        let mut ws = Workspace::new();
+        ws.point(1, 2048).unwrap();
+        assert_eq!(ws.readi2(2, &mg2).unwrap(), 3);
+        assert_eq!(ws.frame(2).unwrap().values, [5.0, -7.0, 9.0]);
+        assert_eq!(ws.examine(2).unwrap().n, 3);
+        ws.point(2, 3).unwrap();
+        assert_eq!(ws.readi2(3, &mg2).unwrap(), 2);
+        assert_eq!(ws.frame(3).unwrap().values, [0.0, 5.0, -7.0]);
+        let back = dir.join("b.mg2");
+        ws.writei2(3, &back).unwrap();
+        assert_eq!(io::mg2::read_i2(&back).unwrap(), [5, -7]);
+        let csv = dir.join("c.csv");
+        ws.setto(10.0, 20.0).unwrap();
+        ws.writecsv(&csv, &[3, 2]).unwrap();
+        let text = std::fs::read_to_string(&csv).unwrap();
+        assert_eq!(text, "point,x,f3,f2\n2,10,5,-7\n3,20,-7,9\n");
+        ws.point(1, 10).unwrap();
+        assert_eq!(
+            ws.readcsv(4, &csv, &CsvColumn::Name("f2".into())).unwrap(),
+            2
+        );
+        assert_eq!(ws.frame(4).unwrap().values, [-7.0, 9.0]);
+        assert_eq!(ws.readcsv(5, &csv, &CsvColumn::Number(2)).unwrap(), 2);
+        assert_eq!(ws.frame(5).unwrap().values, [10.0, 20.0]);
+        std::fs::write(&mg2, []).unwrap();
+        assert!(ws
+            .readi2(2, &mg2)
+            .unwrap_err()
+            .to_string()
+            .contains("is empty"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

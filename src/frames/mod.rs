@@ -1,0 +1,410 @@
+//! The frame engine: MAGIC's workspace of numbered frames of `f64`, the
+//! global point range, and the vector commands as plain Rust methods.
+//!
+//! Rules kept here (written out for users in `docs/commands.md`):
+//! - frames are numbered from 1 to [`MAX_FRAMES`]; points from 1;
+//! - a command reads and writes only the points of the current range; a
+//!   destination keeps its other points, and is extended with zeros if it
+//!   was shorter than the range's end (or did not exist);
+//! - a source frame must exist and reach the end of the range;
+//! - a command whose result would hold NaN or infinity fails, naming the
+//!   frame and point, and leaves the destination unchanged;
+//! - source and destination may be the same frame.
+//!
+//! This module knows nothing of Rhai: the script layer is a thin binding.
+
+mod arithmetic;
+mod calculus;
+mod files;
+mod stats;
+mod trig;
+
+pub use stats::{Regression, Stats};
+
+use crate::io::IoError;
+
+/// Highest frame number (MAGIC's macros use 1 to 64).
+pub const MAX_FRAMES: usize = 256;
+
+/// Largest point number a range may reach: a guard against runaway memory.
+pub const MAX_POINTS: usize = 1 << 24;
+
+/// An inclusive, 1-based range of points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PointRange {
+    pub first: usize,
+    pub last: usize,
+}
+
+impl PointRange {
+    pub fn len(&self) -> usize {
+        self.last - self.first + 1
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+    /// The range as 0-based indices into a frame's values.
+    fn indices(&self) -> std::ops::Range<usize> {
+        self.first - 1..self.last
+    }
+}
+
+impl std::fmt::Display for PointRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}..{}", self.first, self.last)
+    }
+}
+
+/// The x-axis labelling `setto` gives: point `first` is at `x_first`, point
+/// `last` at `x_last`, linear in between (and beyond).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct XAxis {
+    pub first: usize,
+    pub last: usize,
+    pub x_first: f64,
+    pub x_last: f64,
+}
+
+impl XAxis {
+    /// Unlabelled frames count in points.
+    pub const POINTS: XAxis = XAxis {
+        first: 1,
+        last: 2,
+        x_first: 1.0,
+        x_last: 2.0,
+    };
+
+    /// The x value of a point.
+    pub fn x(&self, point: usize) -> f64 {
+        if self.last == self.first {
+            return self.x_first;
+        }
+        let per_point = (self.x_last - self.x_first) / (self.last - self.first) as f64;
+        self.x_first + (point as f64 - self.first as f64) * per_point
+    }
+}
+
+/// One frame: its values (point `p` is `values[p - 1]`), its x axis, and
+/// the command that last wrote it (shown by the REPL's `:frames`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub values: Vec<f64>,
+    pub x_axis: XAxis,
+    pub written_by: &'static str,
+}
+
+/// A frame-engine failure. Every variant names the command and the frame,
+/// point or file concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum FrameError {
+    #[error("{command}: frame {frame} does not exist: frames are numbered 1 to {max}", max = MAX_FRAMES)]
+    BadFrameNumber { command: &'static str, frame: i64 },
+    #[error("{command}: frame {frame} has never been written")]
+    NeverWritten { command: &'static str, frame: usize },
+    #[error(
+        "{command}: point range {range} runs past the end of frame {frame}, which has {len} points"
+    )]
+    PastEnd {
+        command: &'static str,
+        frame: usize,
+        range: PointRange,
+        len: usize,
+    },
+    #[error("point: {message}")]
+    BadRange { message: String },
+    #[error("{command}: {what} is {value}, not a finite number")]
+    NotFiniteArgument {
+        command: &'static str,
+        what: &'static str,
+        value: f64,
+    },
+    #[error("{command}: the result at point {point} of frame {frame} would be {value}: {why}")]
+    NotFiniteResult {
+        command: &'static str,
+        frame: usize,
+        point: usize,
+        value: f64,
+        why: &'static str,
+    },
+    #[error("{command}: {message}")]
+    Invalid {
+        command: &'static str,
+        message: String,
+    },
+    #[error("{command}: {source}")]
+    Io {
+        command: &'static str,
+        source: IoError,
+    },
+    #[error("{command}: frames would hold {needed} values in all, more than the limit of {limit}")]
+    MemoryLimit {
+        command: &'static str,
+        needed: usize,
+        limit: usize,
+    },
+}
+
+pub type FrameResult<T> = Result<T, FrameError>;
+
+/// The workspace: frames, the current point range, and the x labelling that
+/// new frames receive.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    frames: Vec<Option<Frame>>,
+    range: PointRange,
+    x_axis: XAxis,
+    /// Cap on the total number of values held in all frames.
+    max_values: usize,
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Workspace {
+    pub fn new() -> Self {
+        Workspace {
+            frames: vec![None; MAX_FRAMES + 1],
+            range: PointRange { first: 1, last: 1 },
+            x_axis: XAxis::POINTS,
+            max_values: 64 * 1024 * 1024,
+        }
+    }
+
+    /// Sets the cap on the total number of values in all frames.
+    pub fn set_max_values(&mut self, max_values: usize) {
+        self.max_values = max_values;
+    }
+
+    pub fn max_values(&self) -> usize {
+        self.max_values
+    }
+
+    pub fn range(&self) -> PointRange {
+        self.range
+    }
+
+    /// `point first last`: sets the point range (1-based, inclusive).
+    pub fn point(&mut self, first: i64, last: i64) -> FrameResult<()> {
+        if first < 1 {
+            return Err(FrameError::BadRange {
+                message: format!("first point {first} is before point 1"),
+            });
+        }
+        if last < first {
+            return Err(FrameError::BadRange {
+                message: format!("last point {last} is before first point {first}"),
+            });
+        }
+        if last as u64 > MAX_POINTS as u64 {
+            return Err(FrameError::BadRange {
+                message: format!("last point {last} is past the largest allowed, {MAX_POINTS}"),
+            });
+        }
+        self.range = PointRange {
+            first: first as usize,
+            last: last as usize,
+        };
+        Ok(())
+    }
+
+    /// `setto x1 x2`: labels the current range's x axis from `x1` to `x2`,
+    /// for every frame now held and every frame written later.
+    pub fn setto(&mut self, x_first: f64, x_last: f64) -> FrameResult<()> {
+        finite("setto", "x1", x_first)?;
+        finite("setto", "x2", x_last)?;
+        self.x_axis = XAxis {
+            first: self.range.first,
+            last: self.range.last,
+            x_first,
+            x_last,
+        };
+        for frame in self.frames.iter_mut().flatten() {
+            frame.x_axis = self.x_axis;
+        }
+        Ok(())
+    }
+
+    /// The current x labelling.
+    pub fn x_axis(&self) -> XAxis {
+        self.x_axis
+    }
+
+    /// A frame, if it has been written.
+    pub fn frame(&self, number: usize) -> Option<&Frame> {
+        self.frames.get(number).and_then(|f| f.as_ref())
+    }
+
+    /// Numbers of all frames written so far, in order.
+    pub fn written_frames(&self) -> impl Iterator<Item = usize> + '_ {
+        self.frames
+            .iter()
+            .enumerate()
+            .filter_map(|(n, f)| f.as_ref().map(|_| n))
+    }
+
+    /// The values of frame `number` over the current range.
+    pub fn values(&self, command: &'static str, number: i64) -> FrameResult<&[f64]> {
+        let n = self.source(command, number)?;
+        Ok(&self.frames[n].as_ref().expect("checked").values[self.range.indices()])
+    }
+
+    /// Stores `values` as frame `number`, replacing it whole (used by readers
+    /// and by library callers building frames).
+    pub fn set_frame(
+        &mut self,
+        command: &'static str,
+        number: i64,
+        values: Vec<f64>,
+    ) -> FrameResult<()> {
+        let n = frame_number(command, number)?;
+        if let Some(point) = values.iter().position(|v| !v.is_finite()) {
+            return Err(FrameError::NotFiniteResult {
+                command,
+                frame: n,
+                point: point + 1,
+                value: values[point],
+                why: "the input holds a value that is not a number",
+            });
+        }
+        let old = self.frames[n].as_ref().map_or(0, |f| f.values.len());
+        self.check_memory(command, values.len(), old)?;
+        self.frames[n] = Some(Frame {
+            values,
+            x_axis: self.x_axis,
+            written_by: command,
+        });
+        Ok(())
+    }
+
+    /// Checks a frame number and that the frame exists and covers the range.
+    fn source(&self, command: &'static str, number: i64) -> FrameResult<usize> {
+        let n = frame_number(command, number)?;
+        let frame = self.frames[n]
+            .as_ref()
+            .ok_or(FrameError::NeverWritten { command, frame: n })?;
+        if frame.values.len() < self.range.last {
+            return Err(FrameError::PastEnd {
+                command,
+                frame: n,
+                range: self.range,
+                len: frame.values.len(),
+            });
+        }
+        Ok(n)
+    }
+
+    fn check_memory(
+        &self,
+        command: &'static str,
+        new_len: usize,
+        old_len: usize,
+    ) -> FrameResult<()> {
+        let held: usize = self.frames.iter().flatten().map(|f| f.values.len()).sum();
+        let needed = held - old_len + new_len;
+        if needed > self.max_values {
+            return Err(FrameError::MemoryLimit {
+                command,
+                needed,
+                limit: self.max_values,
+            });
+        }
+        Ok(())
+    }
+
+    /// Writes `result` (one value per point of the range) into frame `dest`,
+    /// after checking every value is finite. The frame keeps its other
+    /// points; a new or short frame is extended with zeros.
+    fn store(
+        &mut self,
+        command: &'static str,
+        dest: usize,
+        result: &[f64],
+        why: &'static str,
+    ) -> FrameResult<()> {
+        debug_assert_eq!(result.len(), self.range.len());
+        if let Some(i) = result.iter().position(|v| !v.is_finite()) {
+            return Err(FrameError::NotFiniteResult {
+                command,
+                frame: dest,
+                point: self.range.first + i,
+                value: result[i],
+                why,
+            });
+        }
+        let range = self.range;
+        let old_len = self.frames[dest].as_ref().map_or(0, |f| f.values.len());
+        if old_len < range.last {
+            self.check_memory(command, range.last, old_len)?;
+        }
+        let x_axis = self.x_axis;
+        let frame = self.frames[dest].get_or_insert_with(|| Frame {
+            values: Vec::new(),
+            x_axis,
+            written_by: command,
+        });
+        if frame.values.len() < range.last {
+            frame.values.resize(range.last, 0.0);
+        }
+        frame.values[range.indices()].copy_from_slice(result);
+        frame.written_by = command;
+        Ok(())
+    }
+
+    /// D = f(S) point by point.
+    fn map1(
+        &mut self,
+        command: &'static str,
+        src: i64,
+        dest: i64,
+        why: &'static str,
+        f: impl Fn(f64) -> f64,
+    ) -> FrameResult<()> {
+        let dest = frame_number(command, dest)?;
+        let result: Vec<f64> = self.values(command, src)?.iter().map(|&v| f(v)).collect();
+        self.store(command, dest, &result, why)
+    }
+
+    /// D = f(A, B) point by point.
+    fn map2(
+        &mut self,
+        command: &'static str,
+        a: i64,
+        b: i64,
+        dest: i64,
+        why: &'static str,
+        f: impl Fn(f64, f64) -> f64,
+    ) -> FrameResult<()> {
+        let dest = frame_number(command, dest)?;
+        let a = self.values(command, a)?;
+        let b = self.values(command, b)?;
+        let result: Vec<f64> = a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect();
+        self.store(command, dest, &result, why)
+    }
+}
+
+/// Checks a frame number is in 1..=MAX_FRAMES.
+pub fn frame_number(command: &'static str, number: i64) -> FrameResult<usize> {
+    if number < 1 || number > MAX_FRAMES as i64 {
+        return Err(FrameError::BadFrameNumber {
+            command,
+            frame: number,
+        });
+    }
+    Ok(number as usize)
+}
+
+/// Refuses NaN and infinite scalar arguments.
+pub(crate) fn finite(command: &'static str, what: &'static str, value: f64) -> FrameResult<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(FrameError::NotFiniteArgument {
+            command,
+            what,
+            value,
+        })
+    }
+}

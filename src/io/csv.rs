@@ -1,0 +1,112 @@
+//! CSV files for modern loggers and for dumps: one header row, numbers only.
+
+use super::{atomic, IoError};
+use std::path::Path;
+
+/// Which column to read: by header name, or by 1-based number.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CsvColumn {
+    Name(String),
+    Number(usize),
+}
+
+impl std::fmt::Display for CsvColumn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CsvColumn::Name(name) => write!(f, "'{name}'"),
+            CsvColumn::Number(n) => write!(f, "{n}"),
+        }
+    }
+}
+
+/// A table of numbers with a header row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+fn csv_error(path: &Path, message: impl Into<String>) -> IoError {
+    IoError::Csv {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Reads one column of a CSV file with a header row. Empty cells, text,
+/// NaN and infinities are errors naming the line.
+pub fn read_column(path: &Path, column: &CsvColumn) -> Result<Vec<f64>, IoError> {
+    let file = std::fs::File::open(path).map_err(|e| IoError::read(path, e))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(file);
+    let header = reader
+        .headers()
+        .map_err(|e| csv_error(path, e.to_string()))?
+        .clone();
+    let index = match column {
+        CsvColumn::Name(name) => header.iter().position(|h| h == name).ok_or_else(|| {
+            csv_error(
+                path,
+                format!(
+                    "no column named '{name}'; the header has: {}",
+                    header.iter().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?,
+        CsvColumn::Number(n) if *n >= 1 && *n <= header.len() => n - 1,
+        CsvColumn::Number(n) => {
+            return Err(csv_error(
+                path,
+                format!(
+                    "column {n} does not exist: the file has {} columns",
+                    header.len()
+                ),
+            ))
+        }
+    };
+    let mut values = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let line = i + 2;
+        let record = record.map_err(|e| csv_error(path, format!("line {line}: {e}")))?;
+        let cell = record
+            .get(index)
+            .ok_or_else(|| csv_error(path, format!("line {line} has no column {column}")))?;
+        let value: f64 = cell.parse().map_err(|_| IoError::NotANumber {
+            path: path.to_path_buf(),
+            line,
+            text: cell.to_string(),
+        })?;
+        if !value.is_finite() {
+            return Err(IoError::NotFinite {
+                path: path.to_path_buf(),
+                line,
+                value,
+            });
+        }
+        values.push(value);
+    }
+    if values.is_empty() {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(values)
+}
+
+/// Writes a table as CSV by atomic rename. Numbers are written in Rust's
+/// shortest round-trip form, so reading them back gives the same `f64`.
+pub fn write_table(path: &Path, table: &Table) -> Result<(), IoError> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    let fail = |e: csv::Error| csv_error(path, e.to_string());
+    writer.write_record(&table.header).map_err(fail)?;
+    for row in &table.rows {
+        writer
+            .write_record(row.iter().map(|v| v.to_string()))
+            .map_err(fail)?;
+    }
+    let bytes = writer
+        .into_inner()
+        .map_err(|e| csv_error(path, e.to_string()))?;
+    atomic::write(path, &bytes)
+}
