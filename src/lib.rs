@@ -2,4 +2,5 @@
 //! of DREP Technical Memorandum 90-14's sensor-evaluation workflow.
 
 pub mod frames;
+pub mod script;
 pub mod io;

@@ -3,7 +3,7 @@
 //! the script layer's business.
 
 use super::{frame_number, FrameError, FrameResult, Workspace};
-use crate::io::{self, IoError};
+use crate::io::{self, csv::CsvColumn, IoError};
 use std::path::Path;
 
 impl Workspace {
@@ -111,7 +111,7 @@ impl Workspace {
     }
 }
 
-pub use io::csv::CsvColumn;
+
 
 #[cfg(test)]
 mod tests {

@@ -1,0 +1,557 @@
+//! The command table: every script command's name, signature, group and
+//! summary, beside the code that binds it to Rhai. `magic help`,
+//! `docs/commands.md` and the engine's registration all read this table, so
+//! they cannot drift apart (a test checks each entry is callable).
+
+use super::args::{self, fail, RhaiResult};
+use super::Shared;
+use crate::frames::FrameError;
+use crate::io::csv::CsvColumn;
+use rhai::{Array, Dynamic, Engine, Map};
+use std::rc::Rc;
+
+/// Groups for help and docs, as in MAGIC-NOTES §2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    Range,
+    Files,
+    Arithmetic,
+    Trigonometry,
+    Calculus,
+    Statistics,
+    Rig,
+    Figures,
+}
+
+impl Group {
+    pub fn title(self) -> &'static str {
+        match self {
+            Group::Range => "Point range and x axis",
+            Group::Files => "Files",
+            Group::Arithmetic => "Arithmetic",
+            Group::Trigonometry => "Trigonometry",
+            Group::Calculus => "Calculus and delay",
+            Group::Statistics => "Statistics",
+            Group::Rig => "Rig",
+            Group::Figures => "Figures and spectra",
+        }
+    }
+}
+
+/// One script command.
+pub struct Command {
+    pub name: &'static str,
+    pub signature: &'static str,
+    pub group: Group,
+    pub summary: &'static str,
+    /// The exact rules, for `docs/commands.md` and `magic help NAME`.
+    pub rules: &'static str,
+    pub register: fn(&mut Engine, &Rc<Shared>),
+}
+
+fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
+    args::fail::<()>(e.to_string()).unwrap_err()
+}
+
+/// Registers `name(S, c, D)`-shaped commands: frame, scalar, frame.
+macro_rules! frame_scalar_frame {
+    ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
+        let s = $shared.clone();
+        $engine.register_fn($name, move |a: Dynamic, c: Dynamic, d: Dynamic| -> RhaiResult<()> {
+            let a = args::frame($name, "the source frame", &a)?;
+            let c = args::number($name, "the constant", &c)?;
+            let d = args::frame($name, "the destination frame", &d)?;
+            s.ws.borrow_mut().$method(a, c, d).map_err(frame_err)
+        });
+    }};
+}
+
+/// Registers `name(A, B, D)`-shaped commands: three frames.
+macro_rules! three_frames {
+    ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
+        let s = $shared.clone();
+        $engine.register_fn($name, move |a: Dynamic, b: Dynamic, d: Dynamic| -> RhaiResult<()> {
+            let a = args::frame($name, "the first frame", &a)?;
+            let b = args::frame($name, "the second frame", &b)?;
+            let d = args::frame($name, "the destination frame", &d)?;
+            s.ws.borrow_mut().$method(a, b, d).map_err(frame_err)
+        });
+    }};
+}
+
+/// Registers `name(S, D)`-shaped commands.
+macro_rules! two_frames {
+    ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
+        let s = $shared.clone();
+        $engine.register_fn($name, move |a: Dynamic, d: Dynamic| -> RhaiResult<()> {
+            let a = args::frame($name, "the source frame", &a)?;
+            let d = args::frame($name, "the destination frame", &d)?;
+            s.ws.borrow_mut().$method(a, d).map_err(frame_err)
+        });
+    }};
+}
+
+/// Registers `name(S, D, deg)` with `deg` optional (radians when left out).
+macro_rules! trig {
+    ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
+        let s = $shared.clone();
+        $engine.register_fn($name, move |a: Dynamic, d: Dynamic, deg: Dynamic| -> RhaiResult<()> {
+            let a = args::frame($name, "the source frame", &a)?;
+            let d = args::frame($name, "the destination frame", &d)?;
+            let deg = args::degrees_flag($name, &deg)?;
+            s.ws.borrow_mut().$method(a, d, deg).map_err(frame_err)
+        });
+        let s = $shared.clone();
+        $engine.register_fn($name, move |a: Dynamic, d: Dynamic| -> RhaiResult<()> {
+            let a = args::frame($name, "the source frame", &a)?;
+            let d = args::frame($name, "the destination frame", &d)?;
+            s.ws.borrow_mut().$method(a, d, false).map_err(frame_err)
+        });
+    }};
+}
+
+fn stats_map(s: crate::frames::Stats) -> Map {
+    let mut m = Map::new();
+    m.insert("mean".into(), s.mean.into());
+    m.insert("min".into(), s.min.into());
+    m.insert("max".into(), s.max.into());
+    m.insert("std".into(), s.std.into());
+    m.insert("n".into(), (s.n as i64).into());
+    m
+}
+
+fn csv_column(value: &Dynamic) -> RhaiResult<CsvColumn> {
+    if value.is_string() {
+        Ok(CsvColumn::Name(value.clone().into_string().expect("checked")))
+    } else {
+        let n = args::integer("readcsv", "the column", value)?;
+        if n < 1 {
+            return fail(format!("readcsv: column numbers start at 1, found {n}"));
+        }
+        Ok(CsvColumn::Number(n as usize))
+    }
+}
+
+/// Frame numbers from a single number or an array of numbers.
+pub fn frame_list(command: &str, value: &Dynamic) -> RhaiResult<Vec<i64>> {
+    if value.is_array() {
+        let array: Array = value.clone().into_array().expect("checked");
+        array
+            .iter()
+            .map(|v| args::frame(command, "each frame", v))
+            .collect()
+    } else {
+        Ok(vec![args::frame(command, "the frame", value)?])
+    }
+}
+
+pub static COMMANDS: &[Command] = &[
+    Command {
+        name: "point",
+        signature: "point(first, last)",
+        group: Group::Range,
+        summary: "set the point range (1-based, inclusive) that every command works on",
+        rules: "Points count from 1. `first` must be at least 1 and `last` at least `first`. \
+                The range is global and stays until the next `point`.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("point", move |a: Dynamic, b: Dynamic| -> RhaiResult<()> {
+                let a = args::integer("point", "the first point", &a)?;
+                let b = args::integer("point", "the last point", &b)?;
+                s.ws.borrow_mut().point(a, b).map_err(frame_err)
+            });
+        },
+    },
+    Command {
+        name: "setto",
+        signature: "setto(x1, x2)",
+        group: Group::Range,
+        summary: "label the x axis: first point of the range at x1, last at x2 (seconds)",
+        rules: "Linear between and beyond the two points. Applies to every frame now held and \
+                to frames written later; plots and CSV dumps use it for the x column.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("setto", move |a: Dynamic, b: Dynamic| -> RhaiResult<()> {
+                let a = args::number("setto", "x1", &a)?;
+                let b = args::number("setto", "x2", &b)?;
+                s.ws.borrow_mut().setto(a, b).map_err(frame_err)
+            });
+        },
+    },
+    Command {
+        name: "readi2",
+        signature: "readi2(F, \"file.mg2\")",
+        group: Group::Files,
+        summary: "read 2-byte little-endian integers (counts) into frame F",
+        rules: "At most as many values as the point range holds are read, placed from its first \
+                point; the frame is replaced and ends at the last value read, so \
+                `examine(F).n` counts them. A file whose length is odd, or that is empty, is an \
+                error. Relative names resolve in the data folder.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("readi2", move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
+                let f = args::frame("readi2", "the frame", &f)?;
+                let name = args::text("readi2", "the file", &name)?;
+                let path = s.sandbox.read_path("readi2", &name).or_else(fail)?;
+                let n = s.ws.borrow_mut().readi2(f, &path).map_err(frame_err)?;
+                Ok(n as i64)
+            });
+        },
+    },
+    Command {
+        name: "read",
+        signature: "read(F, \"file\")",
+        group: Group::Files,
+        summary: "read ASCII numbers (acoeff, bcoeff, limfr, freq) into frame F",
+        rules: "Numbers separated by spaces, commas or newlines; text, NaN and infinities are \
+                errors naming the line. Placed as by `readi2`.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("read", move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
+                let f = args::frame("read", "the frame", &f)?;
+                let name = args::text("read", "the file", &name)?;
+                let path = s.sandbox.read_path("read", &name).or_else(fail)?;
+                let n = s.ws.borrow_mut().read(f, &path).map_err(frame_err)?;
+                Ok(n as i64)
+            });
+        },
+    },
+    Command {
+        name: "readcsv",
+        signature: "readcsv(F, \"file.csv\", column)",
+        group: Group::Files,
+        summary: "read one CSV column (header name or 1-based number) into frame F",
+        rules: "The first row is the header. Empty cells, text, NaN and infinities are errors \
+                naming the line. Placed as by `readi2`.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn(
+                "readcsv",
+                move |f: Dynamic, name: Dynamic, column: Dynamic| -> RhaiResult<i64> {
+                    let f = args::frame("readcsv", "the frame", &f)?;
+                    let name = args::text("readcsv", "the file", &name)?;
+                    let column = csv_column(&column)?;
+                    let path = s.sandbox.read_path("readcsv", &name).or_else(fail)?;
+                    let n = s.ws.borrow_mut().readcsv(f, &path, &column).map_err(frame_err)?;
+                    Ok(n as i64)
+                },
+            );
+        },
+    },
+    Command {
+        name: "writei2",
+        signature: "writei2(F, \"file.mg2\")",
+        group: Group::Files,
+        summary: "write frame F over the range as 2-byte counts",
+        rules: "Values are rounded to the nearest count; a value outside −32768..32767 is an \
+                error, not clipped. Relative names resolve in the output folder; the file is \
+                written whole or not at all.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("writei2", move |f: Dynamic, name: Dynamic| -> RhaiResult<()> {
+                let f = args::frame("writei2", "the frame", &f)?;
+                let name = args::text("writei2", "the file", &name)?;
+                let path = s.sandbox.write_path("writei2", &name).or_else(fail)?;
+                s.ws.borrow().writei2(f, &path).map_err(frame_err)
+            });
+        },
+    },
+    Command {
+        name: "writecsv",
+        signature: "writecsv(\"file.csv\", [F1, F2, …])",
+        group: Group::Files,
+        summary: "write frames over the range as CSV with columns point, x, fN…",
+        rules: "A header row `point,x,f<N>…`; x is the first frame's x labelling. Numbers are \
+                written so that reading them back gives the same values.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("writecsv", move |name: Dynamic, frames: Dynamic| -> RhaiResult<()> {
+                let name = args::text("writecsv", "the file", &name)?;
+                let frames = frame_list("writecsv", &frames)?;
+                let path = s.sandbox.write_path("writecsv", &name).or_else(fail)?;
+                s.ws.borrow().writecsv(&path, &frames).map_err(frame_err)
+            });
+        },
+    },
+    Command {
+        name: "addc",
+        signature: "addc(S, c, D)",
+        group: Group::Arithmetic,
+        summary: "D = S + c",
+        rules: "Point by point over the range.",
+        register: |engine, shared| frame_scalar_frame!(engine, shared, "addc", addc),
+    },
+    Command {
+        name: "multc",
+        signature: "multc(S, c, D)",
+        group: Group::Arithmetic,
+        summary: "D = S × c",
+        rules: "Point by point over the range.",
+        register: |engine, shared| frame_scalar_frame!(engine, shared, "multc", multc),
+    },
+    Command {
+        name: "divc",
+        signature: "divc(S, c, D)",
+        group: Group::Arithmetic,
+        summary: "D = S / c",
+        rules: "A zero constant is an error.",
+        register: |engine, shared| frame_scalar_frame!(engine, shared, "divc", divc),
+    },
+    Command {
+        name: "add",
+        signature: "add(A, B, D)",
+        group: Group::Arithmetic,
+        summary: "D = A + B",
+        rules: "Point by point over the range; any of the three may be the same frame.",
+        register: |engine, shared| three_frames!(engine, shared, "add", add),
+    },
+    Command {
+        name: "sub",
+        signature: "sub(A, B, D)",
+        group: Group::Arithmetic,
+        summary: "D = A − B",
+        rules: "Point by point over the range.",
+        register: |engine, shared| three_frames!(engine, shared, "sub", sub),
+    },
+    Command {
+        name: "mult",
+        signature: "mult(A, B, D)",
+        group: Group::Arithmetic,
+        summary: "D = A × B",
+        rules: "Point by point over the range.",
+        register: |engine, shared| three_frames!(engine, shared, "mult", mult),
+    },
+    Command {
+        name: "div",
+        signature: "div(A, B, D)",
+        group: Group::Arithmetic,
+        summary: "D = A / B",
+        rules: "A zero in B is an error naming the point; D is left unchanged.",
+        register: |engine, shared| three_frames!(engine, shared, "div", div),
+    },
+    Command {
+        name: "move",
+        signature: "move(S, D)",
+        group: Group::Arithmetic,
+        summary: "copy S to D over the range",
+        rules: "D keeps its points outside the range.",
+        register: |engine, shared| two_frames!(engine, shared, "move", move_frame),
+    },
+    Command {
+        name: "abs",
+        signature: "abs(S, D)",
+        group: Group::Arithmetic,
+        summary: "D = |S|",
+        rules: "Point by point over the range.",
+        register: |engine, shared| two_frames!(engine, shared, "abs", abs),
+    },
+    Command {
+        name: "sqrtfr",
+        signature: "sqrtfr(S, D)",
+        group: Group::Arithmetic,
+        summary: "D = √S",
+        rules: "A negative value is an error naming the point.",
+        register: |engine, shared| two_frames!(engine, shared, "sqrtfr", sqrtfr),
+    },
+    Command {
+        name: "sinfr",
+        signature: "sinfr(S, D, deg)",
+        group: Group::Trigonometry,
+        summary: "D = sin S; deg = 1 when S is in degrees, 0 (or left out) for radians",
+        rules: "As MAGIC's `sinfr 1 10 1`.",
+        register: |engine, shared| trig!(engine, shared, "sinfr", sinfr),
+    },
+    Command {
+        name: "cosfr",
+        signature: "cosfr(S, D, deg)",
+        group: Group::Trigonometry,
+        summary: "D = cos S; deg as for sinfr",
+        rules: "As MAGIC's `cosfr 1 11 1`.",
+        register: |engine, shared| trig!(engine, shared, "cosfr", cosfr),
+    },
+    Command {
+        name: "atanfr",
+        signature: "atanfr(S, D, deg)",
+        group: Group::Trigonometry,
+        summary: "D = atan S, in degrees when deg = 1",
+        rules: "The result lies in ±90° (±π/2).",
+        register: |engine, shared| trig!(engine, shared, "atanfr", atanfr),
+    },
+    Command {
+        name: "atan2fr",
+        signature: "atan2fr(Y, X, D, deg)",
+        group: Group::Trigonometry,
+        summary: "D = atan2(Y, X), in degrees when deg = 1",
+        rules: "The result lies in ±180° (±π); Eq. 13's inclinometer angle is \
+                atan2fr(ÿ, g + z̈, D, 1).",
+        register: |engine, shared| {
+            for with_flag in [true, false] {
+                let s = shared.clone();
+                if with_flag {
+                    engine.register_fn(
+                        "atan2fr",
+                        move |y: Dynamic, x: Dynamic, d: Dynamic, deg: Dynamic| -> RhaiResult<()> {
+                            let y = args::frame("atan2fr", "the Y frame", &y)?;
+                            let x = args::frame("atan2fr", "the X frame", &x)?;
+                            let d = args::frame("atan2fr", "the destination frame", &d)?;
+                            let deg = args::degrees_flag("atan2fr", &deg)?;
+                            s.ws.borrow_mut().atan2fr(y, x, d, deg).map_err(frame_err)
+                        },
+                    );
+                } else {
+                    engine.register_fn(
+                        "atan2fr",
+                        move |y: Dynamic, x: Dynamic, d: Dynamic| -> RhaiResult<()> {
+                            let y = args::frame("atan2fr", "the Y frame", &y)?;
+                            let x = args::frame("atan2fr", "the X frame", &x)?;
+                            let d = args::frame("atan2fr", "the destination frame", &d)?;
+                            s.ws.borrow_mut().atan2fr(y, x, d, false).map_err(frame_err)
+                        },
+                    );
+                }
+            }
+        },
+    },
+    Command {
+        name: "shift",
+        signature: "shift(S, n, D)",
+        group: Group::Calculus,
+        summary: "delay by n points: D[i] = S[i − n]; n may be fractional",
+        rules: "Points whose source lies outside frame S keep D's old value (so `shift(1, 2, 1)` \
+                leaves points 1 and 2 as read). A fractional n interpolates with a cubic through \
+                four neighbours: use it on smooth, unwrapped data. A negative n advances.",
+        register: |engine, shared| frame_scalar_frame!(engine, shared, "shift", shift),
+    },
+    Command {
+        name: "derivx",
+        signature: "derivx(S, D)",
+        group: Group::Calculus,
+        summary: "D = dS/dpoint (multiply by the sampling rate for per-second values)",
+        rules: "Fourth-order central differences inside the frame, central differences one \
+                point from its ends, one-sided at the ends. Neighbours outside the range but \
+                inside the frame are used.",
+        register: |engine, shared| two_frames!(engine, shared, "derivx", derivx),
+    },
+    Command {
+        name: "integx",
+        signature: "integx(S, D)",
+        group: Group::Calculus,
+        summary: "cumulative trapezoidal integral per point, 0 at the range's first point",
+        rules: "D[first] = 0, D[i] = D[i−1] + (S[i−1] + S[i]) / 2.",
+        register: |engine, shared| two_frames!(engine, shared, "integx", integx),
+    },
+    Command {
+        name: "examine",
+        signature: "examine(F) -> #{mean, min, max, std, n}",
+        group: Group::Statistics,
+        summary: "statistics of frame F over the range",
+        rules: "`std` is the sample standard deviation. Unlike other commands a range running past \
+                the frame's end is clipped, and `n` counts the points held: that is how the \
+                macros learn a trial's length. With a one-point range, `mean` is the value.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("examine", move |f: Dynamic| -> RhaiResult<Map> {
+                let f = args::frame("examine", "the frame", &f)?;
+                let stats = s.ws.borrow().examine(f).map_err(frame_err)?;
+                Ok(stats_map(stats))
+            });
+        },
+    },
+    Command {
+        name: "regress",
+        signature: "regress(X, Y) -> #{slope, intercept, r, n}",
+        group: Group::Statistics,
+        summary: "least-squares line Y = slope·X + intercept over the range, for calibration",
+        rules: "`r` is the correlation coefficient. A constant X is an error.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("regress", move |x: Dynamic, y: Dynamic| -> RhaiResult<Map> {
+                let x = args::frame("regress", "the X frame", &x)?;
+                let y = args::frame("regress", "the Y frame", &y)?;
+                let r = s.ws.borrow().regress(x, y).map_err(frame_err)?;
+                let mut m = Map::new();
+                m.insert("slope".into(), r.slope.into());
+                m.insert("intercept".into(), r.intercept.into());
+                m.insert("r".into(), r.r.into());
+                m.insert("n".into(), (r.n as i64).into());
+                Ok(m)
+            });
+        },
+    },
+    Command {
+        name: "removemean",
+        signature: "removemean(S, D)",
+        group: Group::Statistics,
+        summary: "D = S − mean(S), the mean taken over the range",
+        rules: "Point by point over the range.",
+        register: |engine, shared| two_frames!(engine, shared, "removemean", removemean),
+    },
+    Command {
+        name: "frar",
+        signature: "frar(F) -> array",
+        group: Group::Statistics,
+        summary: "frame F over the range as an array (MAGIC's `frar 63 a`; Rhai counts from 0)",
+        rules: "`let a = frar(63);` then `a[n - 1]` is MAGIC's `a(n)`.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("frar", move |f: Dynamic| -> RhaiResult<Array> {
+                let f = args::frame("frar", "the frame", &f)?;
+                let values = s.ws.borrow().frar(f).map_err(frame_err)?;
+                Ok(values.into_iter().map(Dynamic::from_float).collect())
+            });
+        },
+    },
+];
+
+/// Registers every command of the table.
+pub fn register_all(engine: &mut Engine, shared: &Rc<Shared>) {
+    for command in COMMANDS {
+        (command.register)(engine, shared);
+    }
+}
+
+/// Looks a command up by name.
+pub fn find(name: &str) -> Option<&'static Command> {
+    COMMANDS.iter().find(|c| c.name == name)
+}
+
+/// `docs/commands.md`, generated from the table.
+pub fn markdown() -> String {
+    let mut out = String::from(
+        "# Script commands\n\n\
+         Generated from the command table in `src/script/catalog.rs` by \
+         `magic help --markdown`; a test keeps this file in step with it.\n\n\
+         ## Rules common to every command\n\n\
+         - Frames are numbered 1 to 256; points from 1. Frame and point arguments may be \
+           integers or whole floats; scalar arguments integers or floats.\n\
+         - A command reads and writes only the points of the current point range (`point`). \
+           The destination keeps its other points; if it is new or shorter than the range's \
+           end it is extended with zeros.\n\
+         - Every source frame must exist and reach the end of the range, else the command \
+           fails naming the frame and its length (`examine` alone clips, see below).\n\
+         - Source and destination may be the same frame.\n\
+         - A NaN or infinite argument, or a result that would be NaN or infinite (division by \
+           zero, square root of a negative), is an error naming the point; the destination is \
+           left unchanged.\n\
+         - Relative file names read from the data folder (`--data`) and write to the output \
+           folder (`--out`). Outputs are written to a temporary file and renamed.\n\
+         - Constants: `pie` = π, `g` = 9.8062 m/s² (the memo's value).\n\n",
+    );
+    let mut group = None;
+    for c in COMMANDS {
+        if group != Some(c.group) {
+            group = Some(c.group);
+            out.push_str(&format!("## {}\n\n", c.group.title()));
+        }
+        out.push_str(&format!("### `{}`\n\n{}.\n\n{}\n\n", c.signature, capitalise(c.summary), c.rules));
+    }
+    out
+}
+
+fn capitalise(s: &str) -> String {
+    let mut chars = s.chars();
+    match chars.next() {
+        Some(first) => first.to_uppercase().chain(chars).collect(),
+        None => String::new(),
+    }
+}

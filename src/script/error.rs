@@ -1,0 +1,146 @@
+//! Script errors as a user sees them: the message, then `file:line:col`, the
+//! source line with a caret, and the chain of macro calls that led there.
+
+use super::MacroFailure;
+use rhai::{EvalAltResult, ParseError, Position};
+use std::collections::HashMap;
+
+/// Where in which file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+    }
+}
+
+/// A script error, ready to print.
+#[derive(Debug, Clone)]
+pub struct ScriptError {
+    /// What went wrong, naming the command and frame, point or file.
+    pub message: String,
+    /// Where it went wrong, innermost first.
+    pub location: Option<Location>,
+    /// The calls that led there, innermost first: (what was called, from where).
+    pub trace: Vec<(String, Option<Location>)>,
+    /// The message with source excerpt and trace.
+    pub rendered: String,
+}
+
+impl std::fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.rendered)
+    }
+}
+
+impl std::error::Error for ScriptError {}
+
+impl ScriptError {
+    /// An error with no position (a missing script file, a bad option).
+    pub fn plain(message: impl Into<String>) -> Self {
+        let message = message.into();
+        ScriptError {
+            rendered: format!("error: {message}"),
+            message,
+            location: None,
+            trace: Vec::new(),
+        }
+    }
+
+    pub(crate) fn from_parse(err: &ParseError, file: &str, sources: &HashMap<String, String>) -> Self {
+        let message = format!("syntax error: {}", err.0);
+        build(message, locate(file, err.1), Vec::new(), sources)
+    }
+
+    pub(crate) fn from_eval(err: &EvalAltResult, file: &str, sources: &HashMap<String, String>) -> Self {
+        let mut trace = Vec::new();
+        let (message, location) = walk(err, file, &mut trace);
+        build(message, location, trace, sources)
+    }
+}
+
+/// Walks down the chain of macro and function calls to the innermost error,
+/// recording each call (outermost first) in `trace`.
+fn walk(err: &EvalAltResult, origin: &str, trace: &mut Vec<(String, Option<Location>)>) -> (String, Option<Location>) {
+    match err {
+        EvalAltResult::ErrorRuntime(value, pos) if value.is::<MacroFailure>() => {
+            let failure = value.clone_cast::<MacroFailure>();
+            trace.push((format!("macro {}", failure.name), locate(origin, *pos)));
+            walk(&failure.inner, &failure.origin, trace)
+        }
+        EvalAltResult::ErrorInFunctionCall(name, source, inner, pos) => {
+            trace.push((format!("function {name}"), locate(origin, *pos)));
+            let origin = if source.is_empty() { origin } else { source.as_str() };
+            walk(inner, origin, trace)
+        }
+        _ => {
+            let message = match err {
+                EvalAltResult::ErrorRuntime(value, _) if value.is_string() => value.to_string(),
+                EvalAltResult::ErrorTerminated(token, _) => format!("script stopped: {token}"),
+                EvalAltResult::ErrorTooManyOperations(_) => {
+                    "script stopped: it exceeded the operation limit (--max-operations): an endless loop?".into()
+                }
+                EvalAltResult::ErrorStackOverflow(_) => {
+                    "script stopped: calls nested deeper than the call-depth limit (--max-call-depth): unbounded recursion?".into()
+                }
+                EvalAltResult::ErrorDataTooLarge(what, _) => {
+                    format!("script stopped: {what} exceeds its size limit (--max-string, --max-array)")
+                }
+                other => {
+                    let text = other.to_string();
+                    // Rhai appends " (line l, position c)"; we print the place ourselves.
+                    match text.rfind(" (line ") {
+                        Some(i) if !other.position().is_none() => text[..i].to_string(),
+                        _ => text,
+                    }
+                }
+            };
+            (message, locate(origin, err.position()))
+        }
+    }
+}
+
+fn locate(file: &str, pos: Position) -> Option<Location> {
+    Some(Location {
+        file: file.to_string(),
+        line: pos.line()?,
+        column: pos.position().unwrap_or(1),
+    })
+}
+
+fn build(
+    message: String,
+    location: Option<Location>,
+    trace: Vec<(String, Option<Location>)>,
+    sources: &HashMap<String, String>,
+) -> ScriptError {
+    let mut rendered = format!("error: {message}");
+    if let Some(loc) = &location {
+        rendered.push_str(&format!("\n  --> {loc}"));
+        if let Some(line) = sources.get(&loc.file).and_then(|s| s.lines().nth(loc.line - 1)) {
+            let number = loc.line.to_string();
+            let pad = " ".repeat(number.len());
+            rendered.push_str(&format!(
+                "\n{pad} |\n{number} | {line}\n{pad} | {}^",
+                " ".repeat(loc.column.saturating_sub(1))
+            ));
+        }
+    }
+    for (what, from) in trace.iter().rev() {
+        match from {
+            Some(loc) => rendered.push_str(&format!("\n  = in {what}, called at {loc}")),
+            None => rendered.push_str(&format!("\n  = in {what}")),
+        }
+    }
+    ScriptError {
+        message,
+        location,
+        trace,
+        rendered,
+    }
+}

@@ -1,0 +1,386 @@
+//! The Rhai layer: a thin binding of the frame engine for scripts and macros.
+//!
+//! Rules kept here: commands carry their MAGIC names and argument order; one
+//! `Engine` and the compiled macro ASTs are built once per session and reused;
+//! MAGIC variables are global: every script and macro runs in the session's
+//! one shared `Scope`, so what `expt` sets, `accs` reads. A macro call
+//! `accs(freq)` is custom syntax that binds the parameters as variables for
+//! the macro's run and removes them after; variables the macro creates stay.
+
+mod args;
+pub mod catalog;
+mod error;
+pub mod macros;
+mod paths;
+
+pub use error::{Location, ScriptError};
+pub use macros::MacroDef;
+pub use paths::Sandbox;
+
+use crate::frames::Workspace;
+use rhai::{Dynamic, Engine, EvalAltResult, EvalContext, Expression, Position, Scope, AST};
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+/// The memo's value of g, m/s² (macro `accs`: `g = 9.8062`).
+pub const G: f64 = 9.8062;
+
+/// Resource limits for one session; each has a CLI override.
+#[derive(Debug, Clone)]
+pub struct Limits {
+    /// Rhai operations per script or macro run (`--max-operations`).
+    pub max_operations: u64,
+    /// Depth of nested function calls (`--max-call-depth`).
+    pub max_call_levels: usize,
+    /// Depth of nested macro calls.
+    pub max_macro_depth: usize,
+    /// Longest string, longest array (`--max-string`, `--max-array`).
+    pub max_string_size: usize,
+    pub max_array_size: usize,
+    /// Total values held in all frames (`--max-frame-values`).
+    pub max_frame_values: usize,
+    /// Wall-clock time for one run (`--timeout`).
+    pub timeout: Duration,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_operations: 50_000_000,
+            max_call_levels: 64,
+            max_macro_depth: 32,
+            max_string_size: 1 << 20,
+            max_array_size: 1 << 22,
+            max_frame_values: 64 * 1024 * 1024,
+            timeout: Duration::from_secs(60),
+        }
+    }
+}
+
+/// How a session is set up.
+#[derive(Debug, Clone)]
+pub struct SessionOptions {
+    pub data_dir: PathBuf,
+    pub out_dir: PathBuf,
+    /// User macro folders, searched before the built-ins, in order.
+    pub macro_dirs: Vec<PathBuf>,
+    pub allow_any_path: bool,
+    pub limits: Limits,
+}
+
+impl Default for SessionOptions {
+    fn default() -> Self {
+        SessionOptions {
+            data_dir: PathBuf::from("."),
+            out_dir: PathBuf::from("out"),
+            macro_dirs: Vec::new(),
+            allow_any_path: false,
+            limits: Limits::default(),
+        }
+    }
+}
+
+/// State the registered commands share with the session.
+pub struct Shared {
+    pub(crate) ws: RefCell<Workspace>,
+    pub(crate) sandbox: Sandbox,
+    macros: RefCell<HashMap<String, Rc<AST>>>,
+    macro_depth: Cell<usize>,
+    run_started: Cell<Instant>,
+}
+
+/// A macro's failure, wrapped so the error report can show the call chain.
+#[derive(Clone)]
+pub(crate) struct MacroFailure {
+    pub name: String,
+    pub origin: String,
+    pub inner: Rc<EvalAltResult>,
+}
+
+/// One interpreter session: an engine, the shared scope, the workspace.
+pub struct Session {
+    engine: Engine,
+    scope: Scope<'static>,
+    shared: Rc<Shared>,
+    macro_defs: Vec<MacroDef>,
+    /// Source text by file label, for error excerpts.
+    sources: HashMap<String, String>,
+}
+
+impl Session {
+    /// Builds the engine, registers the commands, loads and compiles macros.
+    pub fn new(options: SessionOptions) -> Result<Session, ScriptError> {
+        let mut macro_dirs = options.macro_dirs.clone();
+        macro_dirs.extend(macros::env_dirs());
+        let macro_defs = macros::load(&macro_dirs).map_err(ScriptError::plain)?;
+
+        let mut ws = Workspace::new();
+        ws.set_max_values(options.limits.max_frame_values);
+        let shared = Rc::new(Shared {
+            ws: RefCell::new(ws),
+            sandbox: Sandbox::new(options.data_dir.clone(), options.out_dir.clone(), &macro_dirs, options.allow_any_path),
+            macros: RefCell::new(HashMap::new()),
+            macro_depth: Cell::new(0),
+            run_started: Cell::new(Instant::now()),
+        });
+
+        let mut engine = Engine::new();
+        apply_limits(&mut engine, &options.limits, &shared);
+        catalog::register_all(&mut engine, &shared);
+
+        let mut sources = HashMap::new();
+        for def in &macro_defs {
+            if catalog::find(&def.name).is_some() {
+                return Err(ScriptError::plain(format!(
+                    "{}: a macro cannot be named `{}`: that is a command",
+                    def.origin, def.name
+                )));
+            }
+            register_macro_call(&mut engine, &shared, def, options.limits.max_macro_depth)
+                .map_err(|e| ScriptError::plain(format!("{}: cannot define macro `{}`: {e}", def.origin, def.name)))?;
+        }
+        // Compile only after every macro's call syntax is known: macros call macros.
+        for def in &macro_defs {
+            sources.insert(def.origin.clone(), def.text.clone());
+            let mut ast = engine
+                .compile(&def.text)
+                .map_err(|e| ScriptError::from_parse(&e, &def.origin, &sources))?;
+            ast.set_source(def.origin.as_str());
+            shared.macros.borrow_mut().insert(def.name.clone(), Rc::new(ast));
+        }
+
+        let mut session = Session {
+            engine,
+            scope: Scope::new(),
+            shared,
+            macro_defs,
+            sources,
+        };
+        session.push_constants();
+        Ok(session)
+    }
+
+    fn push_constants(&mut self) {
+        self.scope.push_constant("pie", std::f64::consts::PI);
+        self.scope.push_constant("g", G);
+    }
+
+    /// Forgets every frame and variable, keeping the engine and macros.
+    pub fn reset(&mut self) {
+        let max = self.shared.ws.borrow().max_values();
+        let mut ws = Workspace::new();
+        ws.set_max_values(max);
+        *self.shared.ws.borrow_mut() = ws;
+        self.scope.clear();
+        self.push_constants();
+    }
+
+    /// Sets a script variable (`--set NAME=VALUE`).
+    pub fn set_var(&mut self, name: &str, value: Dynamic) {
+        self.scope.set_or_push(name, value);
+    }
+
+    /// A script variable's value.
+    pub fn var(&self, name: &str) -> Option<Dynamic> {
+        self.scope.get_value(name)
+    }
+
+    /// Names of the variables in scope (for completion and `:vars`).
+    pub fn var_names(&self) -> Vec<String> {
+        self.scope.iter_raw().map(|(n, _, _)| n.to_string()).collect()
+    }
+
+    /// The workspace, for dumps, plots and library callers.
+    pub fn workspace(&self) -> std::cell::Ref<'_, Workspace> {
+        self.shared.ws.borrow()
+    }
+
+    pub fn workspace_mut(&self) -> std::cell::RefMut<'_, Workspace> {
+        self.shared.ws.borrow_mut()
+    }
+
+    /// The macros this session knows, user ones first.
+    pub fn macros(&self) -> &[MacroDef] {
+        &self.macro_defs
+    }
+
+    pub fn sandbox(&self) -> &Sandbox {
+        &self.shared.sandbox
+    }
+
+    /// Compiles a script, naming it `label` in errors.
+    pub fn compile(&mut self, label: &str, text: &str) -> Result<AST, ScriptError> {
+        self.sources.insert(label.to_string(), text.to_string());
+        let mut ast = self
+            .engine
+            .compile(text)
+            .map_err(|e| ScriptError::from_parse(&e, label, &self.sources))?;
+        ast.set_source(label);
+        Ok(ast)
+    }
+
+    /// Compiles a script file.
+    pub fn compile_file(&mut self, path: &Path) -> Result<AST, ScriptError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ScriptError::plain(format!("cannot read script '{}': {e}", path.display())))?;
+        self.compile(&path.display().to_string(), &text)
+    }
+
+    /// Runs a compiled script in the shared scope; returns its last value.
+    pub fn run_ast(&mut self, ast: &AST) -> Result<Dynamic, ScriptError> {
+        self.shared.run_started.set(Instant::now());
+        self.shared.macro_depth.set(0);
+        let label = ast.source().unwrap_or("<script>").to_string();
+        self.engine
+            .eval_ast_with_scope::<Dynamic>(&mut self.scope, ast)
+            .map_err(|e| ScriptError::from_eval(&e, &label, &self.sources))
+    }
+
+    /// Compiles and runs script text.
+    pub fn run_source(&mut self, label: &str, text: &str) -> Result<Dynamic, ScriptError> {
+        let ast = self.compile(label, text)?;
+        self.run_ast(&ast)
+    }
+
+    /// Compiles and runs a script file.
+    pub fn run_file(&mut self, path: &Path) -> Result<Dynamic, ScriptError> {
+        let ast = self.compile_file(path)?;
+        self.run_ast(&ast)
+    }
+}
+
+fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
+    engine.set_max_operations(limits.max_operations);
+    engine.set_max_call_levels(limits.max_call_levels);
+    engine.set_max_expr_depths(128, 64);
+    engine.set_max_string_size(limits.max_string_size);
+    engine.set_max_array_size(limits.max_array_size);
+    engine.set_max_map_size(1 << 16);
+    let shared = shared.clone();
+    let timeout = limits.timeout;
+    engine.on_progress(move |ops| {
+        if ops % 4096 == 0 && shared.run_started.get().elapsed() > timeout {
+            Some(format!("it ran longer than the time limit of {} s (--timeout)", timeout.as_secs_f64()).into())
+        } else {
+            None
+        }
+    });
+}
+
+/// Makes `name(a, b)` call the macro: custom syntax, so that the macro's body
+/// runs in the caller's scope (MAGIC's global variables).
+fn register_macro_call(
+    engine: &mut Engine,
+    shared: &Rc<Shared>,
+    def: &MacroDef,
+    max_depth: usize,
+) -> Result<(), String> {
+    let mut symbols: Vec<String> = vec![def.name.clone()];
+    if def.params.is_empty() {
+        // `watson()` parses as the macro name followed by the unit value `()`.
+        symbols.push("$expr$".into());
+    } else {
+        symbols.push("(".into());
+        for (i, _) in def.params.iter().enumerate() {
+            if i > 0 {
+                symbols.push(",".into());
+            }
+            symbols.push("$expr$".into());
+        }
+        symbols.push(")".into());
+    }
+    let shared = shared.clone();
+    let name = def.name.clone();
+    let origin = def.origin.clone();
+    let params = def.params.clone();
+    engine
+        .register_custom_syntax(symbols, true, move |context: &mut EvalContext, inputs: &[Expression]| {
+            let position = inputs.first().map_or(Position::NONE, |e| e.position());
+            let mut values = Vec::with_capacity(inputs.len());
+            for input in inputs {
+                values.push(context.eval_expression_tree(input)?);
+            }
+            if params.is_empty() {
+                if !values[0].is_unit() {
+                    return Err(Box::new(EvalAltResult::ErrorRuntime(
+                        format!("macro {name} takes no arguments: call it as `{name}()`").into(),
+                        position,
+                    )));
+                }
+                values.clear();
+            }
+            run_macro(context, &shared, &name, &origin, &params, values, position, max_depth)
+        })
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_macro(
+    context: &mut EvalContext,
+    shared: &Rc<Shared>,
+    name: &str,
+    origin: &str,
+    params: &[String],
+    values: Vec<Dynamic>,
+    position: Position,
+    max_depth: usize,
+) -> Result<Dynamic, Box<EvalAltResult>> {
+    let ast = shared
+        .macros
+        .borrow()
+        .get(name)
+        .cloned()
+        .expect("every registered macro is compiled");
+    let depth = shared.macro_depth.get();
+    if depth >= max_depth {
+        return Err(Box::new(EvalAltResult::ErrorRuntime(
+            format!("macro {name}: macros nested more than {max_depth} deep (runaway recursion?)").into(),
+            position,
+        )));
+    }
+    shared.macro_depth.set(depth + 1);
+    let engine = context.engine();
+    let scope = context.scope_mut();
+    let base = scope.len();
+    for (param, value) in params.iter().zip(values) {
+        scope.push_dynamic(param.as_str(), value);
+    }
+    let result = engine.eval_ast_with_scope::<Dynamic>(scope, &ast);
+    shared.macro_depth.set(depth);
+
+    // Keep what the macro defined (MAGIC globals); drop its parameters.
+    let created: Vec<(String, bool, Dynamic)> = scope
+        .iter()
+        .skip(base + params.len())
+        .map(|(n, constant, v)| (n.to_string(), constant, v))
+        .collect();
+    scope.rewind(base);
+    for (var, constant, value) in created {
+        match scope.is_constant(&var) {
+            Some(true) => {}
+            Some(false) => {
+                scope.set_value(var, value);
+            }
+            None if constant => {
+                scope.push_constant_dynamic(var, value);
+            }
+            None => {
+                scope.push_dynamic(var, value);
+            }
+        }
+    }
+    result.map_err(|inner| {
+        Box::new(EvalAltResult::ErrorRuntime(
+            Dynamic::from(MacroFailure {
+                name: name.to_string(),
+                origin: origin.to_string(),
+                inner: Rc::new(*inner),
+            }),
+            position,
+        ))
+    })
+}

@@ -1,0 +1,83 @@
+//! Where scripts may read and write. Relative reads resolve in the data
+//! folder, relative writes in the output folder; unless `allow_any` is set,
+//! reads must stay under the data or macro folders and writes under the
+//! output folder, after `..` and symbolic links are resolved.
+
+use std::path::{Component, Path, PathBuf};
+
+#[derive(Debug, Clone)]
+pub struct Sandbox {
+    pub data_dir: PathBuf,
+    pub out_dir: PathBuf,
+    pub read_roots: Vec<PathBuf>,
+    pub allow_any: bool,
+}
+
+impl Sandbox {
+    pub fn new(data_dir: PathBuf, out_dir: PathBuf, macro_dirs: &[PathBuf], allow_any: bool) -> Self {
+        let mut read_roots = vec![data_dir.clone()];
+        read_roots.extend(macro_dirs.iter().cloned());
+        Sandbox {
+            data_dir,
+            out_dir,
+            read_roots,
+            allow_any,
+        }
+    }
+
+    /// Resolves a path a script reads.
+    pub fn read_path(&self, command: &str, name: &str) -> Result<PathBuf, String> {
+        let path = self.data_dir.join(name);
+        if self.allow_any {
+            return Ok(path);
+        }
+        let real = std::fs::canonicalize(&path).map_err(|e| {
+            format!("{command}: cannot read '{}': {e}", path.display())
+        })?;
+        for root in &self.read_roots {
+            if let Ok(root) = std::fs::canonicalize(root) {
+                if real.starts_with(&root) {
+                    return Ok(real);
+                }
+            }
+        }
+        Err(format!(
+            "{command}: '{name}' lies outside the data folder '{}'; scripts read only under --data and the macro folders (use --allow-any-path to lift this)",
+            self.data_dir.display()
+        ))
+    }
+
+    /// Resolves a path a script writes, creating the output folder.
+    pub fn write_path(&self, command: &str, name: &str) -> Result<PathBuf, String> {
+        let path = self.out_dir.join(name);
+        if self.allow_any {
+            return Ok(path);
+        }
+        let outside = || {
+            format!(
+                "{command}: '{name}' lies outside the output folder '{}'; scripts write only under --out (use --allow-any-path to lift this)",
+                self.out_dir.display()
+            )
+        };
+        if Path::new(name).is_absolute() || Path::new(name).components().any(|c| c == Component::ParentDir) {
+            return Err(outside());
+        }
+        let parent = path.parent().unwrap_or(&self.out_dir).to_path_buf();
+        std::fs::create_dir_all(&parent)
+            .map_err(|e| format!("{command}: cannot create '{}': {e}", parent.display()))?;
+        let real_parent = std::fs::canonicalize(&parent)
+            .map_err(|e| format!("{command}: cannot resolve '{}': {e}", parent.display()))?;
+        let real_out = std::fs::canonicalize(&self.out_dir)
+            .map_err(|e| format!("{command}: cannot resolve '{}': {e}", self.out_dir.display()))?;
+        if !real_parent.starts_with(&real_out) {
+            return Err(outside());
+        }
+        let file = path.file_name().ok_or_else(outside)?;
+        let target = real_parent.join(file);
+        // A symbolic link at the target could lead anywhere: refuse it.
+        if std::fs::symlink_metadata(&target).is_ok_and(|m| m.file_type().is_symlink()) {
+            return Err(outside());
+        }
+        Ok(target)
+    }
+}
