@@ -1,1 +1,17 @@
-// macro fnseries
+// macro fnseries thetafr workfr outfr
+// outfr = sum over n = 1..8 of n a(n) cos(n theta) - n b(n) sin(n theta), the arm's omega (d omega/d theta) / omega0^2 (Eq. 8).
+//
+// thetafr holds theta in degrees; workfr, workfr+1 and workfr+2 are scratch;
+// the coefficients are the arrays `a` and `b` (a(n) is a[n - 1]).
+
+move(thetafr, outfr);
+multc(outfr, 0, outfr);
+for n in 1..=8 {
+    multc(thetafr, n, workfr);                  // n theta
+    sinfr(workfr, workfr + 1, 1);
+    multc(workfr + 1, -1 * n * b[n - 1], workfr + 1);   // -n b(n) sin(n theta)
+    add(workfr + 1, outfr, outfr);
+    cosfr(workfr, workfr + 2, 1);
+    multc(workfr + 2, n * a[n - 1], workfr + 2);        // n a(n) cos(n theta)
+    add(workfr + 2, outfr, outfr);
+}

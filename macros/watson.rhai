@@ -1,1 +1,46 @@
 // macro watson
+// Read a Watson ARS-C121-1A angular-rate sensor trial: table angle, arm angle and the rate (deg/s).
+//
+// Frames: 1 arm angle theta (deg), 2 table angle phi (deg), 51 the sensor's
+// rate (deg/s), 63 and 64 the Fourier coefficients. Sets num, a and b.
+point(1, 2048);
+readi2(2, "phi.mg2");
+let num = examine(2).n;
+num = num - 1;          // the memo drops the last point
+point(1, num);
+// Table yaw in degrees, bow to starboard positive: counts = 16803.56 - 46.346 phi
+// from the encoder regression, and 1280.9 counts is the centre for yaw.
+addc(2, -1280.9, 2);
+multc(2, 0.021577, 2);  // 1/46.346 degree per count
+
+// Arm angle: theta = 360 - 360 counts/4092 degrees (4092 for trials after
+// 22 March; 4024 before).
+readi2(1, "roti.mg2");
+multc(1, -360.0 / 4092, 1);
+addc(1, 360, 1);
+// The arm channel bypasses the 1 Hz filter; delay it two samples (2/3 s).
+// Set `arm_delay` (samples) for the finer, fractional alignment.
+if is_def_var("arm_delay") {
+    unwrapfr(1, 1, 360);
+    shift(1, arm_delay, 1);
+} else {
+    shift(1, 2, 1);
+}
+
+// Rate in deg/s: the filter/amplifier offset is 36 counts, its gain 0.494,
+// the A/D 4096 counts for 5 V, and the maker's scale 3 deg/s per volt (the
+// memo found 3.18 deg/s/V fits better).
+readi2(51, "rate.mg2");
+addc(51, -36, 51);
+multc(51, -0.007413, 51);
+
+// The arm-speed Fourier coefficients from armfit.
+read(63, "acoeff");
+read(64, "bcoeff");
+point(1, 8);
+let a = frar(63);
+let b = frar(64);
+
+// Work from point 3 on: the first two arm-angle points were not delayed.
+point(3, num);
+setto(1, num / 3.0);

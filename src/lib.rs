@@ -1,6 +1,7 @@
 //! MAGIC reborn: the frame engine, trial-file I/O and the Rhai macro layer
 //! of DREP Technical Memorandum 90-14's sensor-evaluation workflow.
 
+pub mod cli;
 pub mod frames;
-pub mod script;
 pub mod io;
+pub mod script;

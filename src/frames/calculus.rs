@@ -112,6 +112,31 @@ impl Workspace {
         self.store("shift", dest, &result, "the input was not finite")
     }
 
+    /// `unwrapfr S D period`: removes the jumps of a wrapped angle (360 → 0
+    /// at the arm's fly-back) so that it rises smoothly, for a fractional
+    /// `shift`. Each step larger than half a period is taken as a wrap.
+    pub fn unwrapfr(&mut self, src: i64, dest: i64, period: f64) -> FrameResult<()> {
+        finite("unwrapfr", "the period", period)?;
+        if period <= 0.0 {
+            return Err(FrameError::Invalid {
+                command: "unwrapfr",
+                message: format!("the period must be positive, found {period}"),
+            });
+        }
+        let s = self.values("unwrapfr", src)?;
+        let mut result = Vec::with_capacity(s.len());
+        let mut offset = 0.0;
+        for (i, &v) in s.iter().enumerate() {
+            if i > 0 {
+                let step = v - s[i - 1];
+                offset -= period * (step / period).round();
+            }
+            result.push(v + offset);
+        }
+        let dest = frame_number("unwrapfr", dest)?;
+        self.store("unwrapfr", dest, &result, "the input was not finite")
+    }
+
     /// Like `source`, returning the frame's index.
     pub(super) fn source_checked(&self, command: &'static str, number: i64) -> FrameResult<usize> {
         self.source(command, number)
@@ -175,6 +200,16 @@ mod tests {
         ws.shift(1, -1.5, 3).unwrap(); // an advance
         let x = 4.0 + 1.5;
         assert!((ws.frame(3).unwrap().values[3] - (x * x * x - x)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn unwrap_removes_wraps() {
+        let mut ws = ws(vec![350.0, 355.0, 2.0, 7.0, 359.0]);
+        ws.unwrapfr(1, 2, 360.0).unwrap();
+        assert_eq!(
+            ws.frame(2).unwrap().values,
+            [350.0, 355.0, 362.0, 367.0, 359.0]
+        );
     }
 
     fn ws_cubic() -> Workspace {

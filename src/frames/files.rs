@@ -111,8 +111,6 @@ impl Workspace {
     }
 }
 
-
-
 #[cfg(test)]
 mod tests {
     use super::*;

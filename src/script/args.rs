@@ -22,7 +22,9 @@ pub fn frame(command: &str, what: &str, value: &Dynamic) -> RhaiResult<i64> {
         if x.fract() == 0.0 && x.abs() < 1e15 {
             return Ok(x as i64);
         }
-        return fail(format!("{command}: {what} must be a whole frame number, found {x}"));
+        return fail(format!(
+            "{command}: {what} must be a whole frame number, found {x}"
+        ));
     }
     fail(format!(
         "{command}: {what} must be a frame number, found {}",

@@ -57,12 +57,15 @@ fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
 macro_rules! frame_scalar_frame {
     ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
         let s = $shared.clone();
-        $engine.register_fn($name, move |a: Dynamic, c: Dynamic, d: Dynamic| -> RhaiResult<()> {
-            let a = args::frame($name, "the source frame", &a)?;
-            let c = args::number($name, "the constant", &c)?;
-            let d = args::frame($name, "the destination frame", &d)?;
-            s.ws.borrow_mut().$method(a, c, d).map_err(frame_err)
-        });
+        $engine.register_fn(
+            $name,
+            move |a: Dynamic, c: Dynamic, d: Dynamic| -> RhaiResult<()> {
+                let a = args::frame($name, "the source frame", &a)?;
+                let c = args::number($name, "the constant", &c)?;
+                let d = args::frame($name, "the destination frame", &d)?;
+                s.ws.borrow_mut().$method(a, c, d).map_err(frame_err)
+            },
+        );
     }};
 }
 
@@ -70,12 +73,15 @@ macro_rules! frame_scalar_frame {
 macro_rules! three_frames {
     ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
         let s = $shared.clone();
-        $engine.register_fn($name, move |a: Dynamic, b: Dynamic, d: Dynamic| -> RhaiResult<()> {
-            let a = args::frame($name, "the first frame", &a)?;
-            let b = args::frame($name, "the second frame", &b)?;
-            let d = args::frame($name, "the destination frame", &d)?;
-            s.ws.borrow_mut().$method(a, b, d).map_err(frame_err)
-        });
+        $engine.register_fn(
+            $name,
+            move |a: Dynamic, b: Dynamic, d: Dynamic| -> RhaiResult<()> {
+                let a = args::frame($name, "the first frame", &a)?;
+                let b = args::frame($name, "the second frame", &b)?;
+                let d = args::frame($name, "the destination frame", &d)?;
+                s.ws.borrow_mut().$method(a, b, d).map_err(frame_err)
+            },
+        );
     }};
 }
 
@@ -95,12 +101,15 @@ macro_rules! two_frames {
 macro_rules! trig {
     ($engine:ident, $shared:ident, $name:literal, $method:ident) => {{
         let s = $shared.clone();
-        $engine.register_fn($name, move |a: Dynamic, d: Dynamic, deg: Dynamic| -> RhaiResult<()> {
-            let a = args::frame($name, "the source frame", &a)?;
-            let d = args::frame($name, "the destination frame", &d)?;
-            let deg = args::degrees_flag($name, &deg)?;
-            s.ws.borrow_mut().$method(a, d, deg).map_err(frame_err)
-        });
+        $engine.register_fn(
+            $name,
+            move |a: Dynamic, d: Dynamic, deg: Dynamic| -> RhaiResult<()> {
+                let a = args::frame($name, "the source frame", &a)?;
+                let d = args::frame($name, "the destination frame", &d)?;
+                let deg = args::degrees_flag($name, &deg)?;
+                s.ws.borrow_mut().$method(a, d, deg).map_err(frame_err)
+            },
+        );
         let s = $shared.clone();
         $engine.register_fn($name, move |a: Dynamic, d: Dynamic| -> RhaiResult<()> {
             let a = args::frame($name, "the source frame", &a)?;
@@ -122,7 +131,9 @@ fn stats_map(s: crate::frames::Stats) -> Map {
 
 fn csv_column(value: &Dynamic) -> RhaiResult<CsvColumn> {
     if value.is_string() {
-        Ok(CsvColumn::Name(value.clone().into_string().expect("checked")))
+        Ok(CsvColumn::Name(
+            value.clone().into_string().expect("checked"),
+        ))
     } else {
         let n = args::integer("readcsv", "the column", value)?;
         if n < 1 {
@@ -189,13 +200,16 @@ pub static COMMANDS: &[Command] = &[
                 error. Relative names resolve in the data folder.",
         register: |engine, shared| {
             let s = shared.clone();
-            engine.register_fn("readi2", move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
-                let f = args::frame("readi2", "the frame", &f)?;
-                let name = args::text("readi2", "the file", &name)?;
-                let path = s.sandbox.read_path("readi2", &name).or_else(fail)?;
-                let n = s.ws.borrow_mut().readi2(f, &path).map_err(frame_err)?;
-                Ok(n as i64)
-            });
+            engine.register_fn(
+                "readi2",
+                move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
+                    let f = args::frame("readi2", "the frame", &f)?;
+                    let name = args::text("readi2", "the file", &name)?;
+                    let path = s.sandbox.read_path("readi2", &name).or_else(fail)?;
+                    let n = s.ws.borrow_mut().readi2(f, &path).map_err(frame_err)?;
+                    Ok(n as i64)
+                },
+            );
         },
     },
     Command {
@@ -207,13 +221,16 @@ pub static COMMANDS: &[Command] = &[
                 errors naming the line. Placed as by `readi2`.",
         register: |engine, shared| {
             let s = shared.clone();
-            engine.register_fn("read", move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
-                let f = args::frame("read", "the frame", &f)?;
-                let name = args::text("read", "the file", &name)?;
-                let path = s.sandbox.read_path("read", &name).or_else(fail)?;
-                let n = s.ws.borrow_mut().read(f, &path).map_err(frame_err)?;
-                Ok(n as i64)
-            });
+            engine.register_fn(
+                "read",
+                move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
+                    let f = args::frame("read", "the frame", &f)?;
+                    let name = args::text("read", "the file", &name)?;
+                    let path = s.sandbox.read_path("read", &name).or_else(fail)?;
+                    let n = s.ws.borrow_mut().read(f, &path).map_err(frame_err)?;
+                    Ok(n as i64)
+                },
+            );
         },
     },
     Command {
@@ -232,7 +249,10 @@ pub static COMMANDS: &[Command] = &[
                     let name = args::text("readcsv", "the file", &name)?;
                     let column = csv_column(&column)?;
                     let path = s.sandbox.read_path("readcsv", &name).or_else(fail)?;
-                    let n = s.ws.borrow_mut().readcsv(f, &path, &column).map_err(frame_err)?;
+                    let n =
+                        s.ws.borrow_mut()
+                            .readcsv(f, &path, &column)
+                            .map_err(frame_err)?;
                     Ok(n as i64)
                 },
             );
@@ -248,12 +268,15 @@ pub static COMMANDS: &[Command] = &[
                 written whole or not at all.",
         register: |engine, shared| {
             let s = shared.clone();
-            engine.register_fn("writei2", move |f: Dynamic, name: Dynamic| -> RhaiResult<()> {
-                let f = args::frame("writei2", "the frame", &f)?;
-                let name = args::text("writei2", "the file", &name)?;
-                let path = s.sandbox.write_path("writei2", &name).or_else(fail)?;
-                s.ws.borrow().writei2(f, &path).map_err(frame_err)
-            });
+            engine.register_fn(
+                "writei2",
+                move |f: Dynamic, name: Dynamic| -> RhaiResult<()> {
+                    let f = args::frame("writei2", "the frame", &f)?;
+                    let name = args::text("writei2", "the file", &name)?;
+                    let path = s.sandbox.write_path("writei2", &name).or_else(fail)?;
+                    s.ws.borrow().writei2(f, &path).map_err(frame_err)
+                },
+            );
         },
     },
     Command {
@@ -265,12 +288,15 @@ pub static COMMANDS: &[Command] = &[
                 written so that reading them back gives the same values.",
         register: |engine, shared| {
             let s = shared.clone();
-            engine.register_fn("writecsv", move |name: Dynamic, frames: Dynamic| -> RhaiResult<()> {
-                let name = args::text("writecsv", "the file", &name)?;
-                let frames = frame_list("writecsv", &frames)?;
-                let path = s.sandbox.write_path("writecsv", &name).or_else(fail)?;
-                s.ws.borrow().writecsv(&path, &frames).map_err(frame_err)
-            });
+            engine.register_fn(
+                "writecsv",
+                move |name: Dynamic, frames: Dynamic| -> RhaiResult<()> {
+                    let name = args::text("writecsv", "the file", &name)?;
+                    let frames = frame_list("writecsv", &frames)?;
+                    let path = s.sandbox.write_path("writecsv", &name).or_else(fail)?;
+                    s.ws.borrow().writecsv(&path, &frames).map_err(frame_err)
+                },
+            );
         },
     },
     Command {
@@ -423,6 +449,15 @@ pub static COMMANDS: &[Command] = &[
         register: |engine, shared| frame_scalar_frame!(engine, shared, "shift", shift),
     },
     Command {
+        name: "unwrapfr",
+        signature: "unwrapfr(S, D, period)",
+        group: Group::Calculus,
+        summary: "remove the wraps of an angle (360 to 0) so that it changes smoothly",
+        rules: "Each step between neighbouring points larger than half a period is taken as a \
+                wrap and undone. Use before a fractional `shift` of the arm angle.",
+        register: |engine, shared| frame_frame_scalar(engine, shared),
+    },
+    Command {
         name: "derivx",
         signature: "derivx(S, D)",
         group: Group::Calculus,
@@ -445,7 +480,8 @@ pub static COMMANDS: &[Command] = &[
         signature: "examine(F) -> #{mean, min, max, std, n}",
         group: Group::Statistics,
         summary: "statistics of frame F over the range",
-        rules: "`std` is the sample standard deviation. Unlike other commands a range running past \
+        rules:
+            "`std` is the sample standard deviation. Unlike other commands a range running past \
                 the frame's end is clipped, and `n` counts the points held: that is how the \
                 macros learn a trial's length. With a one-point range, `mean` is the value.",
         register: |engine, shared| {
@@ -465,17 +501,20 @@ pub static COMMANDS: &[Command] = &[
         rules: "`r` is the correlation coefficient. A constant X is an error.",
         register: |engine, shared| {
             let s = shared.clone();
-            engine.register_fn("regress", move |x: Dynamic, y: Dynamic| -> RhaiResult<Map> {
-                let x = args::frame("regress", "the X frame", &x)?;
-                let y = args::frame("regress", "the Y frame", &y)?;
-                let r = s.ws.borrow().regress(x, y).map_err(frame_err)?;
-                let mut m = Map::new();
-                m.insert("slope".into(), r.slope.into());
-                m.insert("intercept".into(), r.intercept.into());
-                m.insert("r".into(), r.r.into());
-                m.insert("n".into(), (r.n as i64).into());
-                Ok(m)
-            });
+            engine.register_fn(
+                "regress",
+                move |x: Dynamic, y: Dynamic| -> RhaiResult<Map> {
+                    let x = args::frame("regress", "the X frame", &x)?;
+                    let y = args::frame("regress", "the Y frame", &y)?;
+                    let r = s.ws.borrow().regress(x, y).map_err(frame_err)?;
+                    let mut m = Map::new();
+                    m.insert("slope".into(), r.slope.into());
+                    m.insert("intercept".into(), r.intercept.into());
+                    m.insert("r".into(), r.r.into());
+                    m.insert("n".into(), (r.n as i64).into());
+                    Ok(m)
+                },
+            );
         },
     },
     Command {
@@ -502,6 +541,19 @@ pub static COMMANDS: &[Command] = &[
         },
     },
 ];
+
+fn frame_frame_scalar(engine: &mut Engine, shared: &Rc<Shared>) {
+    let s = shared.clone();
+    engine.register_fn(
+        "unwrapfr",
+        move |a: Dynamic, d: Dynamic, p: Dynamic| -> RhaiResult<()> {
+            let a = args::frame("unwrapfr", "the source frame", &a)?;
+            let d = args::frame("unwrapfr", "the destination frame", &d)?;
+            let p = args::number("unwrapfr", "the period", &p)?;
+            s.ws.borrow_mut().unwrapfr(a, d, p).map_err(frame_err)
+        },
+    );
+}
 
 /// Registers every command of the table.
 pub fn register_all(engine: &mut Engine, shared: &Rc<Shared>) {
@@ -543,7 +595,12 @@ pub fn markdown() -> String {
             group = Some(c.group);
             out.push_str(&format!("## {}\n\n", c.group.title()));
         }
-        out.push_str(&format!("### `{}`\n\n{}.\n\n{}\n\n", c.signature, capitalise(c.summary), c.rules));
+        out.push_str(&format!(
+            "### `{}`\n\n{}.\n\n{}\n\n",
+            c.signature,
+            capitalise(c.summary),
+            c.rules
+        ));
     }
     out
 }

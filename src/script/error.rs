@@ -52,12 +52,20 @@ impl ScriptError {
         }
     }
 
-    pub(crate) fn from_parse(err: &ParseError, file: &str, sources: &HashMap<String, String>) -> Self {
+    pub(crate) fn from_parse(
+        err: &ParseError,
+        file: &str,
+        sources: &HashMap<String, String>,
+    ) -> Self {
         let message = format!("syntax error: {}", err.0);
         build(message, locate(file, err.1), Vec::new(), sources)
     }
 
-    pub(crate) fn from_eval(err: &EvalAltResult, file: &str, sources: &HashMap<String, String>) -> Self {
+    pub(crate) fn from_eval(
+        err: &EvalAltResult,
+        file: &str,
+        sources: &HashMap<String, String>,
+    ) -> Self {
         let mut trace = Vec::new();
         let (message, location) = walk(err, file, &mut trace);
         build(message, location, trace, sources)
@@ -66,7 +74,11 @@ impl ScriptError {
 
 /// Walks down the chain of macro and function calls to the innermost error,
 /// recording each call (outermost first) in `trace`.
-fn walk(err: &EvalAltResult, origin: &str, trace: &mut Vec<(String, Option<Location>)>) -> (String, Option<Location>) {
+fn walk(
+    err: &EvalAltResult,
+    origin: &str,
+    trace: &mut Vec<(String, Option<Location>)>,
+) -> (String, Option<Location>) {
     match err {
         EvalAltResult::ErrorRuntime(value, pos) if value.is::<MacroFailure>() => {
             let failure = value.clone_cast::<MacroFailure>();
@@ -75,7 +87,11 @@ fn walk(err: &EvalAltResult, origin: &str, trace: &mut Vec<(String, Option<Locat
         }
         EvalAltResult::ErrorInFunctionCall(name, source, inner, pos) => {
             trace.push((format!("function {name}"), locate(origin, *pos)));
-            let origin = if source.is_empty() { origin } else { source.as_str() };
+            let origin = if source.is_empty() {
+                origin
+            } else {
+                source.as_str()
+            };
             walk(inner, origin, trace)
         }
         _ => {
@@ -122,7 +138,10 @@ fn build(
     let mut rendered = format!("error: {message}");
     if let Some(loc) = &location {
         rendered.push_str(&format!("\n  --> {loc}"));
-        if let Some(line) = sources.get(&loc.file).and_then(|s| s.lines().nth(loc.line - 1)) {
+        if let Some(line) = sources
+            .get(&loc.file)
+            .and_then(|s| s.lines().nth(loc.line - 1))
+        {
             let number = loc.line.to_string();
             let pad = " ".repeat(number.len());
             rendered.push_str(&format!(

@@ -50,7 +50,9 @@ pub fn parse(name: &str, origin: String, text: String, builtin: bool) -> Result<
     }
     let params: Vec<String> = words[2..].iter().map(|w| w.to_string()).collect();
     for p in &params {
-        if !p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || p.starts_with(|c: char| c.is_ascii_digit()) {
+        if !p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            || p.starts_with(|c: char| c.is_ascii_digit())
+        {
             return Err(format!("{origin}: parameter `{p}` is not a valid name"));
         }
     }
@@ -95,7 +97,12 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
         if found.iter().any(|m| m.name == *name) {
             continue;
         }
-        found.push(parse(name, format!("macros/{name}.rhai"), text.to_string(), true)?);
+        found.push(parse(
+            name,
+            format!("macros/{name}.rhai"),
+            text.to_string(),
+            true,
+        )?);
     }
     Ok(found)
 }
@@ -103,7 +110,11 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
 /// Macro folders from the environment variable.
 pub fn env_dirs() -> Vec<PathBuf> {
     std::env::var_os(MACROS_ENV)
-        .map(|v| std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()).collect())
+        .map(|v| {
+            std::env::split_paths(&v)
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        })
         .unwrap_or_default()
 }
 

@@ -121,7 +121,12 @@ impl Session {
         ws.set_max_values(options.limits.max_frame_values);
         let shared = Rc::new(Shared {
             ws: RefCell::new(ws),
-            sandbox: Sandbox::new(options.data_dir.clone(), options.out_dir.clone(), &macro_dirs, options.allow_any_path),
+            sandbox: Sandbox::new(
+                options.data_dir.clone(),
+                options.out_dir.clone(),
+                &macro_dirs,
+                options.allow_any_path,
+            ),
             macros: RefCell::new(HashMap::new()),
             macro_depth: Cell::new(0),
             run_started: Cell::new(Instant::now()),
@@ -140,7 +145,12 @@ impl Session {
                 )));
             }
             register_macro_call(&mut engine, &shared, def, options.limits.max_macro_depth)
-                .map_err(|e| ScriptError::plain(format!("{}: cannot define macro `{}`: {e}", def.origin, def.name)))?;
+                .map_err(|e| {
+                    ScriptError::plain(format!(
+                        "{}: cannot define macro `{}`: {e}",
+                        def.origin, def.name
+                    ))
+                })?;
         }
         // Compile only after every macro's call syntax is known: macros call macros.
         for def in &macro_defs {
@@ -149,7 +159,10 @@ impl Session {
                 .compile(&def.text)
                 .map_err(|e| ScriptError::from_parse(&e, &def.origin, &sources))?;
             ast.set_source(def.origin.as_str());
-            shared.macros.borrow_mut().insert(def.name.clone(), Rc::new(ast));
+            shared
+                .macros
+                .borrow_mut()
+                .insert(def.name.clone(), Rc::new(ast));
         }
 
         let mut session = Session {
@@ -190,7 +203,10 @@ impl Session {
 
     /// Names of the variables in scope (for completion and `:vars`).
     pub fn var_names(&self) -> Vec<String> {
-        self.scope.iter_raw().map(|(n, _, _)| n.to_string()).collect()
+        self.scope
+            .iter_raw()
+            .map(|(n, _, _)| n.to_string())
+            .collect()
     }
 
     /// The workspace, for dumps, plots and library callers.
@@ -224,8 +240,9 @@ impl Session {
 
     /// Compiles a script file.
     pub fn compile_file(&mut self, path: &Path) -> Result<AST, ScriptError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScriptError::plain(format!("cannot read script '{}': {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ScriptError::plain(format!("cannot read script '{}': {e}", path.display()))
+        })?;
         self.compile(&path.display().to_string(), &text)
     }
 
@@ -263,7 +280,13 @@ fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
     let timeout = limits.timeout;
     engine.on_progress(move |ops| {
         if ops % 4096 == 0 && shared.run_started.get().elapsed() > timeout {
-            Some(format!("it ran longer than the time limit of {} s (--timeout)", timeout.as_secs_f64()).into())
+            Some(
+                format!(
+                    "it ran longer than the time limit of {} s (--timeout)",
+                    timeout.as_secs_f64()
+                )
+                .into(),
+            )
         } else {
             None
         }
@@ -297,23 +320,30 @@ fn register_macro_call(
     let origin = def.origin.clone();
     let params = def.params.clone();
     engine
-        .register_custom_syntax(symbols, true, move |context: &mut EvalContext, inputs: &[Expression]| {
-            let position = inputs.first().map_or(Position::NONE, |e| e.position());
-            let mut values = Vec::with_capacity(inputs.len());
-            for input in inputs {
-                values.push(context.eval_expression_tree(input)?);
-            }
-            if params.is_empty() {
-                if !values[0].is_unit() {
-                    return Err(Box::new(EvalAltResult::ErrorRuntime(
-                        format!("macro {name} takes no arguments: call it as `{name}()`").into(),
-                        position,
-                    )));
+        .register_custom_syntax(
+            symbols,
+            true,
+            move |context: &mut EvalContext, inputs: &[Expression]| {
+                let position = inputs.first().map_or(Position::NONE, |e| e.position());
+                let mut values = Vec::with_capacity(inputs.len());
+                for input in inputs {
+                    values.push(context.eval_expression_tree(input)?);
                 }
-                values.clear();
-            }
-            run_macro(context, &shared, &name, &origin, &params, values, position, max_depth)
-        })
+                if params.is_empty() {
+                    if !values[0].is_unit() {
+                        return Err(Box::new(EvalAltResult::ErrorRuntime(
+                            format!("macro {name} takes no arguments: call it as `{name}()`")
+                                .into(),
+                            position,
+                        )));
+                    }
+                    values.clear();
+                }
+                run_macro(
+                    context, &shared, &name, &origin, &params, values, position, max_depth,
+                )
+            },
+        )
         .map_err(|e| e.to_string())?;
     Ok(())
 }
@@ -338,7 +368,8 @@ fn run_macro(
     let depth = shared.macro_depth.get();
     if depth >= max_depth {
         return Err(Box::new(EvalAltResult::ErrorRuntime(
-            format!("macro {name}: macros nested more than {max_depth} deep (runaway recursion?)").into(),
+            format!("macro {name}: macros nested more than {max_depth} deep (runaway recursion?)")
+                .into(),
             position,
         )));
     }

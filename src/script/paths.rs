@@ -14,7 +14,12 @@ pub struct Sandbox {
 }
 
 impl Sandbox {
-    pub fn new(data_dir: PathBuf, out_dir: PathBuf, macro_dirs: &[PathBuf], allow_any: bool) -> Self {
+    pub fn new(
+        data_dir: PathBuf,
+        out_dir: PathBuf,
+        macro_dirs: &[PathBuf],
+        allow_any: bool,
+    ) -> Self {
         let mut read_roots = vec![data_dir.clone()];
         read_roots.extend(macro_dirs.iter().cloned());
         Sandbox {
@@ -31,9 +36,8 @@ impl Sandbox {
         if self.allow_any {
             return Ok(path);
         }
-        let real = std::fs::canonicalize(&path).map_err(|e| {
-            format!("{command}: cannot read '{}': {e}", path.display())
-        })?;
+        let real = std::fs::canonicalize(&path)
+            .map_err(|e| format!("{command}: cannot read '{}': {e}", path.display()))?;
         for root in &self.read_roots {
             if let Ok(root) = std::fs::canonicalize(root) {
                 if real.starts_with(&root) {
@@ -59,7 +63,11 @@ impl Sandbox {
                 self.out_dir.display()
             )
         };
-        if Path::new(name).is_absolute() || Path::new(name).components().any(|c| c == Component::ParentDir) {
+        if Path::new(name).is_absolute()
+            || Path::new(name)
+                .components()
+                .any(|c| c == Component::ParentDir)
+        {
             return Err(outside());
         }
         let parent = path.parent().unwrap_or(&self.out_dir).to_path_buf();
@@ -67,8 +75,12 @@ impl Sandbox {
             .map_err(|e| format!("{command}: cannot create '{}': {e}", parent.display()))?;
         let real_parent = std::fs::canonicalize(&parent)
             .map_err(|e| format!("{command}: cannot resolve '{}': {e}", parent.display()))?;
-        let real_out = std::fs::canonicalize(&self.out_dir)
-            .map_err(|e| format!("{command}: cannot resolve '{}': {e}", self.out_dir.display()))?;
+        let real_out = std::fs::canonicalize(&self.out_dir).map_err(|e| {
+            format!(
+                "{command}: cannot resolve '{}': {e}",
+                self.out_dir.display()
+            )
+        })?;
         if !real_parent.starts_with(&real_out) {
             return Err(outside());
         }

@@ -1,0 +1,118 @@
+//! The command line: parses arguments (clap) and dispatches to the library.
+//! Nothing here computes; every subcommand is a thin call into a module.
+
+mod run;
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "magic", version, disable_help_subcommand = true, about = "MAGIC reborn: analyse Ferris-wheel sensor-rig trials the way DREP TM 90-14 did", long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a script (and the macros it calls) on one trial folder.
+    Run(run::RunArgs),
+    /// List the built-in and user macros with a one-line summary each.
+    Macros(MacroArgs),
+    /// List every script command, or show one in full.
+    Help(HelpArgs),
+}
+
+#[derive(Args)]
+struct MacroArgs {
+    /// Extra macro folder, searched before the built-ins (repeatable).
+    #[arg(long = "macros", value_name = "DIR")]
+    macro_dirs: Vec<PathBuf>,
+}
+
+#[derive(Args)]
+struct HelpArgs {
+    /// A command name, for its full rules.
+    command: Option<String>,
+    /// Print the whole command reference as Markdown (docs/commands.md).
+    #[arg(long)]
+    markdown: bool,
+}
+
+/// Entry point of the binary: never lets a panic's backtrace reach a user.
+pub fn main() -> ExitCode {
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("magic: internal error: {info}\nThis is a bug in magic; please report it with the command you ran.");
+    }));
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Macros(args) => list_macros(args),
+        Command::Help(args) => help(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("{message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn list_macros(args: MacroArgs) -> Result<(), String> {
+    let mut dirs = args.macro_dirs;
+    dirs.extend(crate::script::macros::env_dirs());
+    let defs = crate::script::macros::load(&dirs)?;
+    let width = defs
+        .iter()
+        .map(|d| d.name.len() + d.params.join(" ").len() + 1)
+        .max()
+        .unwrap_or(0);
+    for def in defs {
+        let call = format!("{} {}", def.name, def.params.join(" "));
+        let origin = if def.builtin {
+            "built in".to_string()
+        } else {
+            def.origin.clone()
+        };
+        println!("{call:width$}  {}  [{origin}]", def.summary);
+    }
+    Ok(())
+}
+
+fn help(args: HelpArgs) -> Result<(), String> {
+    use crate::script::catalog;
+    if args.markdown {
+        print!("{}", catalog::markdown());
+        return Ok(());
+    }
+    match args.command {
+        Some(name) => {
+            let c = catalog::find(&name).ok_or_else(|| {
+                format!("error: no command named `{name}`; `magic help` lists them")
+            })?;
+            println!("{}\n\n  {}\n\n  {}", c.signature, c.summary, c.rules);
+        }
+        None => {
+            let width = catalog::COMMANDS
+                .iter()
+                .map(|c| c.signature.chars().count())
+                .max()
+                .unwrap_or(0);
+            let mut group = None;
+            for c in catalog::COMMANDS {
+                if group != Some(c.group) {
+                    group = Some(c.group);
+                    println!("\n{}:", c.group.title());
+                }
+                let pad = width - c.signature.chars().count();
+                println!("  {}{}  {}", c.signature, " ".repeat(pad), c.summary);
+            }
+            println!(
+                "\nMacros are listed by `magic macros`; `magic help COMMAND` shows the full rules."
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,173 @@
+//! `magic run`: one script on one trial folder, with an optional CSV dump.
+
+use crate::script::{Limits, Session, SessionOptions};
+use clap::Args;
+use rhai::Dynamic;
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// The script to run.
+    pub script: PathBuf,
+    /// The trial folder: relative names in readi2/read resolve here.
+    #[arg(long, default_value = ".")]
+    pub data: PathBuf,
+    /// Where outputs go (never the data folder unless you say so).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Define a variable before the script runs (repeatable): --set plate=0.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Extra macro folder, searched before the built-ins (repeatable).
+    #[arg(long = "macros", value_name = "DIR")]
+    pub macro_dirs: Vec<PathBuf>,
+    /// Frames to dump after the run, e.g. 1-40 or 1,2,51.
+    #[arg(long, value_name = "FRAMES", requires = "dump_csv")]
+    pub dump: Option<String>,
+    /// CSV file for --dump (columns point, x, f1, f2, …).
+    #[arg(long, value_name = "FILE", requires = "dump")]
+    pub dump_csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// Resource limits, each overridable.
+#[derive(Args, Clone)]
+pub struct LimitArgs {
+    /// Let scripts read and write anywhere.
+    #[arg(long)]
+    pub allow_any_path: bool,
+    /// Rhai operations allowed per script or macro run.
+    #[arg(long, default_value_t = Limits::default().max_operations)]
+    pub max_operations: u64,
+    /// Depth of nested function calls.
+    #[arg(long, default_value_t = Limits::default().max_call_levels)]
+    pub max_call_depth: usize,
+    /// Longest string a script may build, in bytes.
+    #[arg(long, default_value_t = Limits::default().max_string_size)]
+    pub max_string: usize,
+    /// Largest array a script may build.
+    #[arg(long, default_value_t = Limits::default().max_array_size)]
+    pub max_array: usize,
+    /// Total values all frames together may hold.
+    #[arg(long, default_value_t = Limits::default().max_frame_values)]
+    pub max_frame_values: usize,
+    /// Wall-clock seconds a script may run.
+    #[arg(long, default_value_t = Limits::default().timeout.as_secs_f64())]
+    pub timeout: f64,
+}
+
+impl LimitArgs {
+    pub fn limits(&self) -> Result<Limits, String> {
+        if !(self.timeout.is_finite() && self.timeout > 0.0) {
+            return Err(format!(
+                "error: --timeout must be a positive number of seconds, found {}",
+                self.timeout
+            ));
+        }
+        Ok(Limits {
+            max_operations: self.max_operations,
+            max_call_levels: self.max_call_depth,
+            max_string_size: self.max_string,
+            max_array_size: self.max_array,
+            max_frame_values: self.max_frame_values,
+            timeout: Duration::from_secs_f64(self.timeout),
+            ..Limits::default()
+        })
+    }
+}
+
+pub fn run(args: RunArgs) -> Result<(), String> {
+    let options = SessionOptions {
+        data_dir: args.data.clone(),
+        out_dir: args.out.clone(),
+        macro_dirs: args.macro_dirs.clone(),
+        allow_any_path: args.limits.allow_any_path,
+        limits: args.limits.limits()?,
+    };
+    if !args.data.is_dir() {
+        return Err(format!(
+            "error: the data folder '{}' does not exist",
+            args.data.display()
+        ));
+    }
+    let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
+    let mut session = Session::new(options).map_err(|e| e.to_string())?;
+    for assignment in &args.set {
+        let (name, value) = parse_assignment(assignment)?;
+        session.set_var(name, value);
+    }
+    let value = session.run_file(&args.script).map_err(|e| e.to_string())?;
+    if !value.is_unit() {
+        print_value(&value);
+    }
+    if let (Some(frames), Some(path)) = (dump, args.dump_csv) {
+        session
+            .workspace()
+            .writecsv(&path, &frames)
+            .map_err(|e| format!("error: --dump: {e}"))?;
+    }
+    Ok(())
+}
+
+fn print_value(value: &Dynamic) {
+    if let Some(map) = value.read_lock::<rhai::Map>() {
+        for (k, v) in map.iter() {
+            println!("{k} = {v}");
+        }
+    } else {
+        println!("{value}");
+    }
+}
+
+/// `NAME=VALUE`: VALUE as an integer, a float, else a string.
+pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("error: --set expects NAME=VALUE, found '{text}'"))?;
+    let name = name.trim();
+    if name.is_empty()
+        || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        || name.starts_with(|c: char| c.is_ascii_digit())
+    {
+        return Err(format!(
+            "error: --set: '{name}' is not a valid variable name"
+        ));
+    }
+    let value = value.trim();
+    let dynamic = if let Ok(i) = value.parse::<i64>() {
+        Dynamic::from_int(i)
+    } else if let Ok(x) = value.parse::<f64>() {
+        if !x.is_finite() {
+            return Err(format!("error: --set {name}: {x} is not a finite number"));
+        }
+        Dynamic::from_float(x)
+    } else {
+        Dynamic::from(value.to_string())
+    };
+    Ok((name, dynamic))
+}
+
+/// `1-40,51,53-56` into frame numbers.
+pub fn parse_frame_list(text: &str) -> Result<Vec<i64>, String> {
+    let bad = || format!("error: --dump expects frames like 1-40 or 1,2,51, found '{text}'");
+    let mut frames = Vec::new();
+    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let a: i64 = a.trim().parse().map_err(|_| bad())?;
+                let b: i64 = b.trim().parse().map_err(|_| bad())?;
+                if a > b {
+                    return Err(bad());
+                }
+                frames.extend(a..=b);
+            }
+            None => frames.push(part.parse().map_err(|_| bad())?),
+        }
+    }
+    if frames.is_empty() {
+        return Err(bad());
+    }
+    Ok(frames)
+}
