@@ -5,38 +5,53 @@
 use super::{finite, frame_number, FrameError, FrameResult, Workspace};
 
 impl Workspace {
-    /// `derivx S D`: D = dS/dpoint. Interior points use the fourth-order
-    /// central stencil (error 0.05 % for a 0.17 Hz sine at 3 Hz, where the
-    /// plain two-point difference is 2 % low); points one step from either end
-    /// of the frame use the central difference, the end points a one-sided
-    /// difference. Neighbours outside the point range but inside the frame
-    /// are used: a derivative needs them.
+    /// `derivx S D`: D = dS/dpoint, with fourth-order differences everywhere:
+    /// central inside the frame, one-sided at its first and last two points
+    /// (the plain two-point difference would be 2 % low for a 0.17 Hz sine
+    /// sampled at 3 Hz; these are good to 0.05 %). Neighbours outside the
+    /// point range but inside the frame are used: a derivative needs them.
+    /// Frames of fewer than five points fall back to second-order differences.
     pub fn derivx(&mut self, src: i64, dest: i64) -> FrameResult<()> {
         let n_src = self.source_checked("derivx", src)?;
         let dest = frame_number("derivx", dest)?;
         let s = &self.frames[n_src].as_ref().expect("checked").values;
-        if s.len() < 2 {
+        if s.len() < 3 {
             return Err(FrameError::Invalid {
                 command: "derivx",
                 message: format!(
-                    "frame {n_src} has {} point; a derivative needs two",
+                    "frame {n_src} has {} points; a derivative needs three",
                     s.len()
                 ),
             });
         }
         let last = s.len() - 1;
+        let short = s.len() < 5;
         let result: Vec<f64> = self
             .range
             .indices()
             .map(|i| {
-                if i >= 2 && i + 2 <= last {
-                    (8.0 * (s[i + 1] - s[i - 1]) - (s[i + 2] - s[i - 2])) / 12.0
-                } else if i >= 1 && i < last {
-                    (s[i + 1] - s[i - 1]) / 2.0
-                } else if i == 0 {
-                    s[1] - s[0]
-                } else {
-                    s[last] - s[last - 1]
+                if short {
+                    return match i {
+                        0 => (-3.0 * s[0] + 4.0 * s[1] - s[2]) / 2.0,
+                        i if i == last => (3.0 * s[last] - 4.0 * s[last - 1] + s[last - 2]) / 2.0,
+                        i => (s[i + 1] - s[i - 1]) / 2.0,
+                    };
+                }
+                match i {
+                    0 => {
+                        (-25.0 * s[0] + 48.0 * s[1] - 36.0 * s[2] + 16.0 * s[3] - 3.0 * s[4]) / 12.0
+                    }
+                    1 => (-3.0 * s[0] - 10.0 * s[1] + 18.0 * s[2] - 6.0 * s[3] + s[4]) / 12.0,
+                    i if i == last => {
+                        (25.0 * s[i] - 48.0 * s[i - 1] + 36.0 * s[i - 2] - 16.0 * s[i - 3]
+                            + 3.0 * s[i - 4])
+                            / 12.0
+                    }
+                    i if i == last - 1 => {
+                        (3.0 * s[i + 1] + 10.0 * s[i] - 18.0 * s[i - 1] + 6.0 * s[i - 2] - s[i - 3])
+                            / 12.0
+                    }
+                    i => (8.0 * (s[i + 1] - s[i - 1]) - (s[i + 2] - s[i - 2])) / 12.0,
                 }
             })
             .collect();
@@ -156,19 +171,27 @@ mod tests {
     }
 
     #[test]
-    fn derivative_of_a_cubic_is_exact_inside() {
-        // d/dp of p³ is 3p²; the 5-point stencil is exact for polynomials up to degree 4.
-        let mut ws = ws((1..=10).map(|p| (p as f64).powi(3)).collect());
+    fn derivative_of_a_quartic_is_exact_everywhere() {
+        // d/dp of p⁴ is 4p³; fourth-order differences are exact up to degree 4,
+        // at the ends as inside.
+        let mut ws = ws((1..=10).map(|p| (p as f64).powi(4)).collect());
         ws.derivx(1, 2).unwrap();
         let d = &ws.frame(2).unwrap().values;
-        for p in 3..=8 {
-            assert!((d[p - 1] - 3.0 * (p * p) as f64).abs() < 1e-9, "point {p}");
+        for p in 1..=10 {
+            assert!(
+                (d[p - 1] - 4.0 * (p * p * p) as f64).abs() < 1e-9,
+                "point {p}: {}",
+                d[p - 1]
+            );
         }
-        // Point 2 uses the central difference: (27 - 1) / 2 = 13.
-        assert_eq!(d[1], 13.0);
-        // The ends are one-sided: 8 - 1 = 7 and 1000 - 729 = 271.
-        assert_eq!(d[0], 7.0);
-        assert_eq!(d[9], 271.0);
+        // Three points: second-order differences, exact for p², derivative 2p.
+        let mut ws = ws_from(vec![1.0, 4.0, 9.0]);
+        ws.derivx(1, 2).unwrap();
+        assert_eq!(ws.frame(2).unwrap().values, [2.0, 4.0, 6.0]);
+    }
+
+    fn ws_from(values: Vec<f64>) -> Workspace {
+        ws(values)
     }
 
     #[test]

@@ -461,9 +461,10 @@ pub static COMMANDS: &[Command] = &[
         name: "derivx",
         signature: "derivx(S, D)",
         group: Group::Calculus,
-        summary: "D = dS/dpoint (multiply by the sampling rate for per-second values)",
-        rules: "Fourth-order central differences inside the frame, central differences one \
-                point from its ends, one-sided at the ends. Neighbours outside the range but \
+        summary:
+            "D = dS/dpoint, fourth-order (multiply by the sampling rate for per-second values)",
+        rules: "Fourth-order differences: central inside the frame, one-sided at its first and \
+                last two points. Neighbours outside the range but \
                 inside the frame are used.",
         register: |engine, shared| two_frames!(engine, shared, "derivx", derivx),
     },
