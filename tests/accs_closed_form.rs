@@ -35,14 +35,16 @@ impl Motion {
 /// A session holding frames 1 and 2 of the motion, num, and the arrays a, b.
 fn session_with(m: &Motion, plate: i64, incidental: bool) -> Session {
     let mut s = Session::new(SessionOptions::default()).expect("session");
-    s.run_source("setup.rhai", &format!("expt({plate}, 1);"))
+    let _ = s
+        .run_source("setup.rhai", &format!("expt({plate}, 1);"))
         .expect("expt");
     if !incidental {
-        s.run_source(
-            "zero.rhai",
-            "ap0 = 0.0; be00 = 0.0; be0 = 0.0; ga00 = 0.0; ga0 = 0.0;",
-        )
-        .expect("zero");
+        let _ = s
+            .run_source(
+                "zero.rhai",
+                "ap0 = 0.0; be00 = 0.0; be0 = 0.0; ga00 = 0.0; ga0 = 0.0;",
+            )
+            .expect("zero");
     }
     {
         let mut ws = s.workspace_mut();
@@ -56,7 +58,8 @@ fn session_with(m: &Motion, plate: i64, incidental: bool) -> Session {
         |c: &[f64; 8]| Dynamic::from_array(c.iter().map(|&x| Dynamic::from_float(x)).collect());
     s.set_var("a", arr(&m.a));
     s.set_var("b", arr(&m.b));
-    s.run_source("accs.rhai", &format!("accs({:e});", m.omega0))
+    let _ = s
+        .run_source("accs.rhai", &format!("accs({:e});", m.omega0))
         .expect("accs");
     s
 }

@@ -8,27 +8,26 @@ impl Workspace {
     /// `derivx S D`: D = dS/dpoint, with fourth-order differences everywhere:
     /// central inside the frame, one-sided at its first and last two points
     /// (the plain two-point difference would be 2 % low for a 0.17 Hz sine
-    /// sampled at 3 Hz; these are good to 0.05 %). Neighbours outside the
-    /// point range but inside the frame are used: a derivative needs them.
-    /// Frames of fewer than five points fall back to second-order differences.
+    /// sampled at 3 Hz; these are good to 0.05 %). Like every command it reads
+    /// only the range: its ends are the range's ends. Ranges of fewer than
+    /// five points fall back to second-order differences.
     pub fn derivx(&mut self, src: i64, dest: i64) -> FrameResult<()> {
         let n_src = self.source_checked("derivx", src)?;
         let dest = frame_number("derivx", dest)?;
-        let s = &self.frames[n_src].as_ref().expect("checked").values;
+        let s = &self.frames[n_src].as_ref().expect("checked").values[self.range.indices()];
         if s.len() < 3 {
             return Err(FrameError::Invalid {
                 command: "derivx",
                 message: format!(
-                    "frame {n_src} has {} points; a derivative needs three",
+                    "the point range {} holds {} points; a derivative needs three",
+                    self.range,
                     s.len()
                 ),
             });
         }
         let last = s.len() - 1;
         let short = s.len() < 5;
-        let result: Vec<f64> = self
-            .range
-            .indices()
+        let result: Vec<f64> = (0..s.len())
             .map(|i| {
                 if short {
                     return match i {
@@ -75,23 +74,22 @@ impl Workspace {
 
     /// `shift S n D`: delays by `n` points, D[i] = S[i − n]. A fractional `n`
     /// interpolates with a four-point (cubic) Lagrange polynomial; use it on
-    /// smooth, unwrapped data. Points whose source lies outside frame S keep
+    /// smooth, unwrapped data. Points whose source lies outside the range keep
     /// the value D had (for `shift 1 2 1`, the first two points stay as read).
     pub fn shift(&mut self, src: i64, n: f64, dest: i64) -> FrameResult<()> {
         finite("shift", "the number of points", n)?;
         let n_src = self.source_checked("shift", src)?;
         let dest = frame_number("shift", dest)?;
-        let s = &self.frames[n_src].as_ref().expect("checked").values;
+        let s = &self.frames[n_src].as_ref().expect("checked").values[self.range.indices()];
         let old = self.frames[dest].as_ref().map(|f| &f.values);
+        let first = self.range.first - 1;
         let len = s.len() as isize;
         let whole = n.floor();
         let frac = n - whole;
         let whole = whole as isize;
-        let result: Vec<f64> = self
-            .range
-            .indices()
+        let result: Vec<f64> = (0..s.len())
             .map(|i| {
-                let keep = old.and_then(|o| o.get(i).copied()).unwrap_or(0.0);
+                let keep = old.and_then(|o| o.get(first + i).copied()).unwrap_or(0.0);
                 // The delayed sample lies between j = i − whole − 1 and j + 1.
                 let j = i as isize - whole;
                 if frac == 0.0 {

@@ -443,7 +443,8 @@ pub static COMMANDS: &[Command] = &[
         signature: "shift(S, n, D)",
         group: Group::Calculus,
         summary: "delay by n points: D[i] = S[i − n]; n may be fractional",
-        rules: "Points whose source lies outside frame S keep D's old value (so `shift(1, 2, 1)` \
+        rules:
+            "Points whose source lies outside the range keep D's old value (so `shift(1, 2, 1)` \
                 leaves points 1 and 2 as read). A fractional n interpolates with a cubic through \
                 four neighbours: use it on smooth, unwrapped data. A negative n advances.",
         register: |engine, shared| frame_scalar_frame!(engine, shared, "shift", shift),
@@ -464,8 +465,7 @@ pub static COMMANDS: &[Command] = &[
         summary:
             "D = dS/dpoint, fourth-order (multiply by the sampling rate for per-second values)",
         rules: "Fourth-order differences: central inside the frame, one-sided at its first and \
-                last two points. Neighbours outside the range but \
-                inside the frame are used.",
+                last two points of the range: like every command it reads only the range.",
         register: |engine, shared| two_frames!(engine, shared, "derivx", derivx),
     },
     Command {

@@ -1,0 +1,41 @@
+// Humphrey SA09-0101-1 gyro-stabilised package, the memo's Figures 7 to 17.
+//
+//   magic run examples/gyro.rhai --data TRIAL [--set plate=0]
+//
+// plate 1 (default): yawing table; compare 56 with 30 (vertical), 53 with 27
+// (fore-aft), 54 with 26 (lateral), 51 with 28 (pitch) and 52 with 29 (roll).
+// plate 0: pitching table; compare 56 with 30, 53 with 34, 54 with 35 and the
+// pitch-coupling overlay phi/585 (frame 46), 51 with 6 (pitch), 52 with 29.
+
+let plate = if is_def_var("plate") { plate } else { 1 };
+expt(plate, 1);
+readrig();
+
+point(1, 1);
+read(60, "freq");
+let freq = examine(60).mean;
+accs(freq);
+
+// Differences measured - calculated, for the summary.
+sub(56, 30, 41);
+let vertical = examine(41).std;
+if plate == 1 {
+    sub(53, 27, 42);
+    sub(54, 26, 43);
+    sub(51, 28, 44);
+    sub(52, 29, 45);
+} else {
+    sub(53, 34, 42);
+    sub(54, 35, 43);
+    sub(51, 6, 44);
+    sub(52, 29, 45);
+    // The memo's overlay: 1 % of pitch as roll puts g phi / 585 into lateral.
+    multc(2, 1.0 / 585.0, 46);
+}
+#{
+    vertical_rms_diff: vertical,
+    fore_aft_rms_diff: examine(42).std,
+    lateral_rms_diff: examine(43).std,
+    pitch_rms_diff_deg: examine(44).std,
+    roll_rms_diff_deg: examine(45).std,
+}

@@ -1,0 +1,26 @@
+// Schaevitz LSMP-2 accelerometer, Figures 27 to 30.
+//
+//   magic run examples/schacc.rhai --data TRIAL [--set plate=0]
+//
+// plate 1 (default), yawing table: the strapdown fore-aft acceleration
+// (frame 51) against frame 32 (fore-aft with the incidental pitch's gravity).
+// plate 0, pitching table: against frame 36 (Eq. 15: dominated by g sin
+// phi); the true fore-aft acceleration is frame 34 (the dashed curve).
+
+let plate = if is_def_var("plate") { plate } else { 1 };
+expt(plate, 0);
+schacc();
+
+point(1, 1);
+read(60, "freq");
+let freq = examine(60).mean;
+accs(freq);
+
+let expected = if plate == 1 { 32 } else { 36 };
+sub(51, expected, 45);
+let fit = regress(expected, 51);
+#{
+    rms_diff: examine(45).std,
+    gain_vs_expected: fit.slope,
+    true_fore_aft_amplitude: examine(34).std * sqrt(2.0),
+}
