@@ -1,0 +1,3 @@
+//! Signal processing on frames.
+
+pub mod spectrum;

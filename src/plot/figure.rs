@@ -1,0 +1,350 @@
+//! The figure as plain data: series, axes, annotations, size. Nothing here
+//! knows about plotters; `render` turns a validated `Figure` into pixels.
+
+use super::PlotError;
+
+/// How a series is drawn. The memo draws measured values as triangles and
+/// calculated values as a solid curve (Figs. 7-30).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Style {
+    /// Solid curve: calculated values.
+    #[default]
+    Line,
+    /// Dashed curve: accelerations on the right scale (Fig. 19), true values (Figs. 29-30).
+    Dashed,
+    /// Open triangles, one per sample: measured values.
+    Triangles,
+    /// Small filled dots, one per sample.
+    Points,
+}
+
+/// Which y axis a series, reference line or bar is drawn against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AxisSide {
+    #[default]
+    Left,
+    /// A second y axis with its own range and label (Fig. 19: rate left, accelerations right).
+    Right,
+}
+
+/// Linear or base-10 logarithmic axis (log for spectra, Figs. 5, 10, 20).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Scale {
+    #[default]
+    Linear,
+    Log,
+}
+
+/// An sRGB colour. The memo's figures are black on white, hence the default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rgb(pub u8, pub u8, pub u8);
+
+impl Rgb {
+    pub const BLACK: Rgb = Rgb(0, 0, 0);
+}
+
+impl Default for Rgb {
+    fn default() -> Self {
+        Rgb::BLACK
+    }
+}
+
+/// One plotted series: y against x (x in seconds for time plots, Hz for spectra).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub style: Style,
+    pub side: AxisSide,
+    pub color: Rgb,
+}
+
+impl Series {
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, style: Style) -> Self {
+        Series {
+            label: label.into(),
+            x,
+            y,
+            style,
+            side: AxisSide::Left,
+            color: Rgb::BLACK,
+        }
+    }
+    /// Solid curve (calculated values).
+    pub fn line(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series::new(label, x, y, Style::Line)
+    }
+    /// Dashed curve.
+    pub fn dashed(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series::new(label, x, y, Style::Dashed)
+    }
+    /// Triangles (measured values).
+    pub fn triangles(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series::new(label, x, y, Style::Triangles)
+    }
+    /// Dots.
+    pub fn points(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series::new(label, x, y, Style::Points)
+    }
+    /// Draws this series against the right-hand y axis.
+    pub fn on_right(mut self) -> Self {
+        self.side = AxisSide::Right;
+        self
+    }
+    pub fn with_color(mut self, color: Rgb) -> Self {
+        self.color = color;
+        self
+    }
+}
+
+/// A short horizontal bar with a label, e.g. the predicted inclinometer delay
+/// "0.72 s" of Figs. 24-26: from `x0` to `x0 + length` at height `y`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DelayBar {
+    pub x0: f64,
+    pub length: f64,
+    pub y: f64,
+    pub label: String,
+    pub side: AxisSide,
+}
+
+impl DelayBar {
+    pub fn new(x0: f64, length: f64, y: f64, label: impl Into<String>) -> Self {
+        DelayBar {
+            x0,
+            length,
+            y,
+            label: label.into(),
+            side: AxisSide::Left,
+        }
+    }
+}
+
+/// A dashed horizontal line across the whole plot, e.g. the amplitude bounds
+/// of the true pitch in Figs. 22-26. A label puts it in the legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefLine {
+    pub y: f64,
+    pub label: Option<String>,
+    pub side: AxisSide,
+}
+
+impl RefLine {
+    pub fn new(y: f64) -> Self {
+        RefLine {
+            y,
+            label: None,
+            side: AxisSide::Left,
+        }
+    }
+    pub fn labelled(y: f64, label: impl Into<String>) -> Self {
+        RefLine {
+            y,
+            label: Some(label.into()),
+            side: AxisSide::Left,
+        }
+    }
+}
+
+/// One axis: its label (with units), scale and an optional fixed range
+/// (`None` = automatic from the data, with a small margin).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Axis {
+    pub label: String,
+    pub scale: Scale,
+    pub range: Option<(f64, f64)>,
+}
+
+impl Axis {
+    pub fn new(label: impl Into<String>) -> Self {
+        Axis {
+            label: label.into(),
+            ..Axis::default()
+        }
+    }
+}
+
+/// Default pixel size, the 1000 x 700.
+pub const DEFAULT_SIZE: (u32, u32) = (1000, 700);
+/// Smallest and largest accepted side, in pixels.
+pub const SIZE_LIMITS: (u32, u32) = (200, 8000);
+
+/// A complete figure: build it, then `save` it as PNG or SVG.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    pub title: String,
+    /// Text under the plot, wrapped to the figure's width.
+    pub caption: String,
+    pub x_axis: Axis,
+    pub y_left: Axis,
+    pub y_right: Axis,
+    pub series: Vec<Series>,
+    pub bars: Vec<DelayBar>,
+    pub ref_lines: Vec<RefLine>,
+    pub show_legend: bool,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Default for Figure {
+    fn default() -> Self {
+        Figure {
+            title: String::new(),
+            caption: String::new(),
+            x_axis: Axis::new("Time (s)"),
+            y_left: Axis::default(),
+            y_right: Axis::default(),
+            series: Vec::new(),
+            bars: Vec::new(),
+            ref_lines: Vec::new(),
+            show_legend: true,
+            width: DEFAULT_SIZE.0,
+            height: DEFAULT_SIZE.1,
+        }
+    }
+}
+
+impl Figure {
+    /// An empty figure with the given title, an x axis "Time (s)" and the default size.
+    pub fn new(title: impl Into<String>) -> Self {
+        Figure {
+            title: title.into(),
+            ..Figure::default()
+        }
+    }
+    pub fn caption(mut self, text: impl Into<String>) -> Self {
+        self.caption = text.into();
+        self
+    }
+    pub fn x_label(mut self, label: impl Into<String>) -> Self {
+        self.x_axis.label = label.into();
+        self
+    }
+    pub fn y_label(mut self, label: impl Into<String>) -> Self {
+        self.y_left.label = label.into();
+        self
+    }
+    pub fn y_right_label(mut self, label: impl Into<String>) -> Self {
+        self.y_right.label = label.into();
+        self
+    }
+    pub fn x_range(mut self, min: f64, max: f64) -> Self {
+        self.x_axis.range = Some((min, max));
+        self
+    }
+    pub fn y_range(mut self, min: f64, max: f64) -> Self {
+        self.y_left.range = Some((min, max));
+        self
+    }
+    pub fn y_right_range(mut self, min: f64, max: f64) -> Self {
+        self.y_right.range = Some((min, max));
+        self
+    }
+    /// Logarithmic left y axis (spectra).
+    pub fn log_y(mut self) -> Self {
+        self.y_left.scale = Scale::Log;
+        self
+    }
+    /// Logarithmic right y axis.
+    pub fn log_y_right(mut self) -> Self {
+        self.y_right.scale = Scale::Log;
+        self
+    }
+    pub fn size(mut self, width: u32, height: u32) -> Self {
+        self.width = width;
+        self.height = height;
+        self
+    }
+    pub fn legend(mut self, show: bool) -> Self {
+        self.show_legend = show;
+        self
+    }
+    pub fn with_series(mut self, series: Series) -> Self {
+        self.series.push(series);
+        self
+    }
+    pub fn with_bar(mut self, bar: DelayBar) -> Self {
+        self.bars.push(bar);
+        self
+    }
+    pub fn with_ref_line(mut self, line: RefLine) -> Self {
+        self.ref_lines.push(line);
+        self
+    }
+    /// Adds a series in place (for callers that build figures incrementally).
+    pub fn push_series(&mut self, series: Series) -> &mut Self {
+        self.series.push(series);
+        self
+    }
+
+    /// True when anything is drawn against the right-hand axis.
+    pub fn uses_right_axis(&self) -> bool {
+        self.series.iter().any(|s| s.side == AxisSide::Right)
+            || self.bars.iter().any(|b| b.side == AxisSide::Right)
+            || self.ref_lines.iter().any(|r| r.side == AxisSide::Right)
+    }
+
+    /// Checks everything that could make drawing fail or mislead: empty or
+    /// ragged series, NaN/inf anywhere, a bad size.
+    pub fn validate(&self) -> Result<(), PlotError> {
+        let (min, max) = SIZE_LIMITS;
+        if !(min..=max).contains(&self.width) || !(min..=max).contains(&self.height) {
+            return Err(PlotError::InvalidSize {
+                width: self.width,
+                height: self.height,
+                min,
+                max,
+            });
+        }
+        if self.series.is_empty() {
+            return Err(PlotError::NoSeries);
+        }
+        for s in &self.series {
+            if s.x.len() != s.y.len() {
+                return Err(PlotError::LengthMismatch {
+                    series: s.label.clone(),
+                    x_len: s.x.len(),
+                    y_len: s.y.len(),
+                });
+            }
+            if s.x.is_empty() {
+                return Err(PlotError::EmptySeries {
+                    series: s.label.clone(),
+                });
+            }
+            for (axis, values) in [("x", &s.x), ("y", &s.y)] {
+                if let Some((index, &value)) =
+                    values.iter().enumerate().find(|(_, v)| !v.is_finite())
+                {
+                    return Err(PlotError::NonFinite {
+                        series: s.label.clone(),
+                        axis,
+                        index,
+                        value,
+                    });
+                }
+            }
+        }
+        for (i, b) in self.bars.iter().enumerate() {
+            for (name, value) in [("x0", b.x0), ("length", b.length), ("y", b.y)] {
+                check_parameter(&format!("delay bar {i} '{}' {name}", b.label), value)?;
+            }
+        }
+        for (i, r) in self.ref_lines.iter().enumerate() {
+            check_parameter(&format!("reference line {i} y"), r.y)?;
+        }
+        Ok(())
+    }
+}
+
+fn check_parameter(what: &str, value: f64) -> Result<(), PlotError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(PlotError::NonFiniteParameter {
+            what: what.to_string(),
+            value,
+        })
+    }
+}

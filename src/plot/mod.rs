@@ -1,0 +1,26 @@
+//! Figures from data, in the look of the memo's plots: measured values as
+//! triangles over a calculated curve, time in seconds on the x axis.
+//!
+//! Build a [`Figure`] from [`Series`] (plus [`RefLine`]s and [`DelayBar`]s),
+//! then [`Figure::save`] it as PNG or SVG. Text uses the embedded DejaVu Sans
+//! font, so output is byte-identical on every machine.
+
+mod axis;
+mod clip;
+mod error;
+mod figure;
+mod font;
+mod footer;
+mod output;
+mod quick;
+mod render;
+mod style;
+
+pub use axis::format_tick;
+pub use error::PlotError;
+pub use figure::{
+    Axis, AxisSide, DelayBar, Figure, RefLine, Rgb, Scale, Series, Style, DEFAULT_SIZE, SIZE_LIMITS,
+};
+pub use font::{ensure_font_registered, FONT_FAMILY};
+pub use output::Format;
+pub use quick::quick_plot;

@@ -1,0 +1,287 @@
+//! Draws a validated [`Figure`] onto any plotters backend: axes, frame,
+//! reference lines, series, delay bars, then the footer.
+
+use super::axis::{AxisPlan, AUTO_MARGIN_X, AUTO_MARGIN_Y};
+use super::clip::{clip_polyline, Rect};
+use super::figure::{AxisSide, Figure, Style};
+use super::footer;
+use super::style;
+use super::PlotError;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::Shift;
+use plotters::element::{Circle, EmptyElement, PathElement, Rectangle, Text};
+use plotters::prelude::{ChartBuilder, DrawingArea, DrawingBackend, LineSeries};
+use plotters::series::DashedLineSeries;
+use plotters::style::{Color, BLACK, WHITE};
+
+/// Pixels around the chart and for the tick labels plus axis titles.
+const CHART_MARGIN_PX: u32 = 18;
+const X_LABEL_AREA_PX: u32 = 60;
+const Y_LABEL_AREA_PX: u32 = 90;
+/// Tick counts aimed for; the nice-step rounding decides the final number.
+const X_TICKS: usize = 10;
+const Y_TICKS: usize = 8;
+
+/// The three planned axes of a figure.
+pub(crate) struct Axes {
+    pub x: AxisPlan,
+    pub left: AxisPlan,
+    pub right: Option<AxisPlan>,
+}
+
+impl Axes {
+    pub fn plan(fig: &Figure) -> Result<Self, PlotError> {
+        let x_values = fig
+            .series
+            .iter()
+            .flat_map(|s| s.x.iter().copied())
+            .chain(fig.bars.iter().flat_map(|b| [b.x0, b.x0 + b.length]));
+        let x = AxisPlan::plan("x", &fig.x_axis, x_values, AUTO_MARGIN_X, X_TICKS)?;
+        let y_values = |side: AxisSide| {
+            fig.series
+                .iter()
+                .filter(move |s| s.side == side)
+                .flat_map(|s| s.y.iter().copied())
+                .chain(fig.bars.iter().filter(move |b| b.side == side).map(|b| b.y))
+                .chain(
+                    fig.ref_lines
+                        .iter()
+                        .filter(move |r| r.side == side)
+                        .map(|r| r.y),
+                )
+        };
+        let left = if fig.series.iter().any(|s| s.side == AxisSide::Left) {
+            AxisPlan::plan(
+                "left y",
+                &fig.y_left,
+                y_values(AxisSide::Left),
+                AUTO_MARGIN_Y,
+                Y_TICKS,
+            )?
+        } else {
+            // Everything is on the right: mirror its range so the left axis still draws.
+            AxisPlan::plan(
+                "left y",
+                &fig.y_right,
+                y_values(AxisSide::Right),
+                AUTO_MARGIN_Y,
+                Y_TICKS,
+            )?
+        };
+        let right = if fig.uses_right_axis() {
+            Some(AxisPlan::plan(
+                "right y",
+                &fig.y_right,
+                y_values(AxisSide::Right),
+                AUTO_MARGIN_Y,
+                Y_TICKS,
+            )?)
+        } else {
+            None
+        };
+        Ok(Axes { x, left, right })
+    }
+
+    fn side(&self, side: AxisSide) -> &AxisPlan {
+        match (side, &self.right) {
+            (AxisSide::Right, Some(right)) => right,
+            _ => &self.left,
+        }
+    }
+}
+
+/// Draws the whole figure. The caller has run `fig.validate()`.
+pub(crate) fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+) -> Result<(), PlotError> {
+    let axes = Axes::plan(fig)?;
+    root.fill(&WHITE).map_err(PlotError::draw)?;
+
+    let legend_left_px = (CHART_MARGIN_PX + Y_LABEL_AREA_PX) as i32;
+    let footer_layout = footer::layout(root, fig, legend_left_px)?;
+    let plot_height = fig.height.saturating_sub(footer_layout.height_px).max(100);
+    let (plot_area, footer_area) = root.split_vertically(plot_height);
+
+    let mut builder = ChartBuilder::on(&plot_area);
+    builder
+        .margin(CHART_MARGIN_PX)
+        .x_label_area_size(X_LABEL_AREA_PX)
+        .y_label_area_size(Y_LABEL_AREA_PX)
+        .right_y_label_area_size(if axes.right.is_some() {
+            Y_LABEL_AREA_PX
+        } else {
+            0
+        });
+    if !fig.title.is_empty() {
+        builder.caption(&fig.title, style::text(style::TITLE_PX));
+    }
+    let spec = |plan: &AxisPlan| plan.clone();
+    let right_plan = axes.right.as_ref().unwrap_or(&axes.left);
+    let mut chart = builder
+        .build_cartesian_2d(spec(&axes.x), spec(&axes.left))
+        .map_err(PlotError::draw)?
+        .set_secondary_coord(spec(&axes.x), spec(right_plan));
+
+    let x_formatter = |v: &f64| axes.x.label_of(*v);
+    let left_formatter = |v: &f64| axes.left.label_of(*v);
+    let right_formatter = |v: &f64| right_plan.label_of(*v);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .axis_style(BLACK.stroke_width(1))
+        .x_desc(fig.x_axis.label.as_str())
+        .y_desc(fig.y_left.label.as_str())
+        .x_label_formatter(&x_formatter)
+        .y_label_formatter(&left_formatter)
+        .label_style(style::text(style::TICK_LABEL_PX))
+        .axis_desc_style(style::text(style::AXIS_LABEL_PX))
+        .draw()
+        .map_err(PlotError::draw)?;
+    if axes.right.is_some() {
+        chart
+            .configure_secondary_axes()
+            .axis_style(BLACK.stroke_width(1))
+            .y_desc(fig.y_right.label.as_str())
+            .y_label_formatter(&right_formatter)
+            .label_style(style::text(style::TICK_LABEL_PX))
+            .axis_desc_style(style::text(style::AXIS_LABEL_PX))
+            .draw()
+            .map_err(PlotError::draw)?;
+    }
+
+    // A closed frame round the data, as on the memo's plots.
+    chart
+        .plotting_area()
+        .draw(&Rectangle::new(
+            [(axes.x.lo, axes.left.lo), (axes.x.hi, axes.left.hi)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(PlotError::draw)?;
+
+    // Both coordinate systems share one type, so one macro serves either side.
+    macro_rules! draw_on {
+        ($side:expr, $elements:expr) => {
+            match $side {
+                AxisSide::Left => chart.draw_series($elements).map(|_| ()),
+                AxisSide::Right => chart.draw_secondary_series($elements).map(|_| ()),
+            }
+            .map_err(PlotError::draw)?
+        };
+    }
+
+    for r in &fig.ref_lines {
+        let y = axes.side(r.side).to_plot(r.y);
+        let ends = [(axes.x.lo, y), (axes.x.hi, y)];
+        draw_on!(
+            r.side,
+            DashedLineSeries::new(
+                ends,
+                style::DASH_PX,
+                style::GAP_PX,
+                style::stroke(super::Rgb::BLACK, 1)
+            )
+        );
+    }
+
+    for s in &fig.series {
+        let plan = axes.side(s.side);
+        let points: Vec<(f64, f64)> =
+            s.x.iter()
+                .zip(&s.y)
+                .map(|(x, y)| (axes.x.to_plot(*x), plan.to_plot(*y)))
+                .collect();
+        let rect = Rect {
+            x_lo: axes.x.lo,
+            x_hi: axes.x.hi,
+            y_lo: plan.lo,
+            y_hi: plan.hi,
+        };
+        let line = style::stroke(s.color, style::LINE_WIDTH);
+        let visible = points.iter().copied().filter(|p| rect.contains(*p));
+        match s.style {
+            Style::Line => {
+                for piece in clip_polyline(&points, rect) {
+                    draw_on!(s.side, LineSeries::new(piece, line));
+                }
+            }
+            Style::Dashed => {
+                for piece in clip_polyline(&points, rect) {
+                    draw_on!(
+                        s.side,
+                        DashedLineSeries::new(piece, style::DASH_PX, style::GAP_PX, line)
+                    );
+                }
+            }
+            Style::Triangles => draw_on!(
+                s.side,
+                visible.map(|p| EmptyElement::at(p)
+                    + PathElement::new(style::triangle_outline(), style::stroke(s.color, 1)))
+            ),
+            Style::Points => draw_on!(
+                s.side,
+                visible.map(|p| Circle::new(p, style::POINT_PX, style::color(s.color).filled()))
+            ),
+        }
+    }
+
+    for b in &fig.bars {
+        let plan = axes.side(b.side);
+        let (x0, x1, y) = (
+            axes.x.to_plot(b.x0),
+            axes.x.to_plot(b.x0 + b.length),
+            plan.to_plot(b.y),
+        );
+        let stroke = style::stroke(super::Rgb::BLACK, style::LINE_WIDTH);
+        let cap = |x: f64| {
+            EmptyElement::at((x, y))
+                + PathElement::new(
+                    vec![(0, -style::BAR_CAP_PX), (0, style::BAR_CAP_PX)],
+                    stroke,
+                )
+        };
+        draw_on!(b.side, LineSeries::new([(x0, y), (x1, y)], stroke));
+        draw_on!(b.side, [cap(x0), cap(x1)]);
+        let label = EmptyElement::at((x0, y))
+            + Text::new(
+                b.label.clone(),
+                (0, -style::BAR_CAP_PX - style::LEGEND_PX as i32 - 4),
+                style::text(style::LEGEND_PX),
+            );
+        draw_on!(b.side, std::iter::once(label));
+    }
+
+    footer::draw(&footer_area, &footer_layout, legend_left_px)?;
+    root.present().map_err(PlotError::draw)?;
+    Ok(())
+}
+
+/// A planned axis is its own plotters coordinate: linear in plot space, with
+/// exactly our ticks, so labels come from `AxisPlan::label_of`.
+impl Ranged for AxisPlan {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let fraction = (value - self.lo) / (self.hi - self.lo);
+        let length = f64::from(limit.1 - limit.0);
+        // Same rounding as plotters' own f64 coordinate.
+        if length >= 0.0 {
+            limit.0 + (length * fraction + 1e-3).floor() as i32
+        } else {
+            limit.0 + (length * fraction - 1e-3).ceil() as i32
+        }
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.lo..self.hi
+    }
+}
