@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 ///   fig07 0.988839 / 0.553 % of pixels changed, fig19 0.991380 / 0.468 %,
 ///   fig20 with the rate *signal* x1.01 (PSD x1.0201) 0.998980 / 0.049 %,
 ///   fig24 0.974094 / 0.924 %.
+///
 /// A 1% change of a PSD itself is 0.0043 decade on an 8-decade log axis,
 /// about 0.3 px: it renders to identical pixels (score 1.000000), so no
 /// image threshold can see it; spectra values are checked numerically in

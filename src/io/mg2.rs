@@ -54,18 +54,12 @@ mod tests {
         );
         assert_eq!(read_i2(&path).unwrap(), vec![1, -2, 4092]);
         std::fs::write(&path, [1u8, 2, 3]).unwrap();
-        assert!(matches!(
-            read_i2(&path),
-            Err(IoError::OddLength { len: 3, .. })
-        ));
+        assert!(matches!(read_i2(&path), Err(IoError::OddLength { len: 3, .. })));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn counts_clip() {
-        assert_eq!(
-            to_counts(&[1.4, -1.6, 1e9, -1e9]),
-            vec![1, -2, 32767, -32768]
-        );
+        assert_eq!(to_counts(&[1.4, -1.6, 1e9, -1e9]), vec![1, -2, 32767, -32768]);
     }
 }
