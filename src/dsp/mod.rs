@@ -1,0 +1,21 @@
+//! Signal processing shared by the rig, armfit and the macros: the data
+//! system's Butterworth low-pass and its analytic delay, fractional delays,
+//! the trapezoidal second-order oscillator that models slow sensors, and
+//! sine fits at a known frequency.
+//!
+//! Rules kept here: pure functions of their inputs (no files, no globals);
+//! bad arguments give a `DspError`, never a panic.
+
+pub mod butterworth;
+pub mod delay;
+pub mod oscillator;
+pub mod sine_fit;
+
+/// An invalid argument to a signal-processing function.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum DspError {
+    #[error("invalid filter design: {0}")]
+    Design(String),
+    #[error("invalid argument: {0}")]
+    Argument(String),
+}

@@ -1,0 +1,196 @@
+//! The rig's digital twin: a rotating-arm ("Ferris wheel") trial simulated
+//! from exact kinematics, through the sensor under test and the data system,
+//! into a trial folder the memo's macros can read.
+//!
+//! Rules kept here: the physics is exact (full rotation matrices, the arm-speed
+//! law integrated, not linearised) and independent of the memo's Eqs. 5-10,
+//! so it can prove the ported macros right or wrong; the same seed gives
+//! byte-identical files; a folder holding recordings (.mg2) is never written
+//! into unless the caller asks to overwrite.
+
+pub mod arm;
+pub mod calibration;
+pub mod constants;
+pub mod incidental;
+pub mod kinematics;
+pub mod record;
+pub mod rotation;
+pub mod sensors;
+pub mod simulate;
+pub mod spec;
+pub mod table;
+
+pub use record::{TrialRecord, TruthRow};
+pub use spec::{SensorKind, TableKind, TrialSpec};
+
+use crate::dsp::DspError;
+use crate::io::{atomic, mg2, IoError};
+use std::path::{Path, PathBuf};
+
+/// A failure of the rig, naming the file or parameter concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum RigError {
+    #[error("unknown sensor '{0}' (expected gyro, watson, humino, schinc or schacc)")]
+    UnknownSensor(String),
+    #[error("unknown table '{0}' (expected horiz or vert)")]
+    UnknownTable(String),
+    #[error("invalid trial: {0}")]
+    InvalidSpec(String),
+    #[error("'{dir}' already holds a recording ({file}); refusing to overwrite it without being told to")]
+    WouldOverwrite { dir: PathBuf, file: String },
+    #[error("cannot create folder '{path}': {source}")]
+    CreateDir {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot list folder '{path}': {source}")]
+    ListDir {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot remove '{path}': {source}")]
+    Remove {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot encode trial.toml: {0}")]
+    Toml(String),
+    #[error(transparent)]
+    Io(#[from] IoError),
+    #[error("signal processing: {0}")]
+    Dsp(#[from] DspError),
+}
+
+/// One channel file's contents.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelData {
+    pub file_name: String,
+    pub counts: Vec<i16>,
+}
+
+/// A simulated trial held in memory: exactly what [`simulate`] writes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trial {
+    pub record: TrialRecord,
+    /// roti.mg2, phi.mg2, then the sensor's channels in its macro's order.
+    pub channels: Vec<ChannelData>,
+    pub truth: Vec<TruthRow>,
+}
+
+/// What [`simulate`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialSummary {
+    pub dir: PathBuf,
+    /// Every file written, in writing order.
+    pub files: Vec<String>,
+    pub points: usize,
+    /// 0-based indices of the planted fly-back samples in roti.mg2.
+    pub flyback_indices: Vec<usize>,
+    /// Samples clipped to the 2-byte range, over all channels.
+    pub clipped_samples: usize,
+}
+
+/// Files a trial folder may hold (besides .mg2 files) that describe the
+/// recording and are replaced with it.
+const TRIAL_FILES: [&str; 7] = [
+    "limfr",
+    "trial.toml",
+    "truth.csv",
+    "acoeff",
+    "bcoeff",
+    "freq",
+    "align",
+];
+
+impl Trial {
+    /// The counts of one channel file, e.g. `trial.channel("roti.mg2")`.
+    pub fn channel(&self, file_name: &str) -> Option<&[i16]> {
+        self.channels
+            .iter()
+            .find(|c| c.file_name == file_name)
+            .map(|c| c.counts.as_slice())
+    }
+
+    /// The text of trial.toml.
+    pub fn trial_toml(&self) -> Result<String, RigError> {
+        toml::to_string(&self.record).map_err(|e| RigError::Toml(e.to_string()))
+    }
+
+    /// The text of truth.csv.
+    pub fn truth_csv(&self) -> String {
+        record::truth_csv(&self.truth)
+    }
+
+    /// Writes the trial folder (created if missing). Refuses a folder that
+    /// already holds .mg2 files unless `overwrite`; when overwriting, first
+    /// removes the old recording (every .mg2 file and the files armfit and
+    /// the rig wrote), so no stale channel or coefficient survives.
+    pub fn write(&self, dir: &Path, overwrite: bool) -> Result<TrialSummary, RigError> {
+        std::fs::create_dir_all(dir).map_err(|source| RigError::CreateDir {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let listing = std::fs::read_dir(dir).map_err(|source| RigError::ListDir {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let mut old_files = Vec::new();
+        for entry in listing {
+            let entry = entry.map_err(|source| RigError::ListDir {
+                path: dir.to_path_buf(),
+                source,
+            })?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.ends_with(".mg2") || TRIAL_FILES.contains(&name.as_str()) {
+                old_files.push(name);
+            }
+        }
+        old_files.sort();
+        if let Some(recording) = old_files.iter().find(|n| n.ends_with(".mg2")) {
+            if !overwrite {
+                return Err(RigError::WouldOverwrite {
+                    dir: dir.to_path_buf(),
+                    file: recording.clone(),
+                });
+            }
+        }
+        if overwrite {
+            for name in &old_files {
+                let path = dir.join(name);
+                std::fs::remove_file(&path).map_err(|source| RigError::Remove { path, source })?;
+            }
+        }
+        let mut files = Vec::new();
+        for channel in &self.channels {
+            mg2::write_i2(&dir.join(&channel.file_name), &channel.counts)?;
+            files.push(channel.file_name.clone());
+        }
+        let limit = format!("{}\n", self.record.data_system.arm_encoder_limit);
+        atomic::write(&dir.join("limfr"), limit.as_bytes())?;
+        atomic::write(&dir.join("trial.toml"), self.trial_toml()?.as_bytes())?;
+        atomic::write(&dir.join("truth.csv"), self.truth_csv().as_bytes())?;
+        files.extend(["limfr", "trial.toml", "truth.csv"].map(String::from));
+        Ok(TrialSummary {
+            dir: dir.to_path_buf(),
+            files,
+            points: self.truth.len(),
+            flyback_indices: self.record.flyback.indices.clone(),
+            clipped_samples: self.record.channels.values().map(|c| c.clipped).sum(),
+        })
+    }
+}
+
+/// Simulates a trial without touching the file system.
+pub fn simulate_in_memory(spec: &TrialSpec) -> Result<Trial, RigError> {
+    simulate::run(spec)
+}
+
+/// Simulates a trial and writes its folder: roti.mg2, phi.mg2, the sensor's
+/// channel files, limfr, trial.toml and truth.csv (see docs/trial-format.md).
+pub fn simulate(
+    spec: &TrialSpec,
+    out_dir: &Path,
+    overwrite: bool,
+) -> Result<TrialSummary, RigError> {
+    simulate_in_memory(spec)?.write(out_dir, overwrite)
+}

@@ -1,0 +1,159 @@
+//! What a trial folder records about itself: `trial.toml` (every parameter
+//! used, the true constants, the seed and the planted fly-back samples) and
+//! `truth.csv` (the exact motion at each sample instant).
+
+use super::calibration::Calibration;
+use super::spec::TrialSpec;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// Format tag written as `format` in trial.toml.
+pub const TRIAL_FORMAT: &str = "magic-trial-1";
+
+/// The contents of trial.toml.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    pub format: String,
+    pub spec: TrialSpec,
+    pub arm: ArmRecord,
+    pub table: TableRecord,
+    pub incidental: IncidentalRecord,
+    /// The sensor's true constants (natural_rad_s, decay_per_s, true scales...).
+    pub sensor: BTreeMap<String, f64>,
+    pub data_system: DataSystemRecord,
+    pub flyback: FlybackRecord,
+    /// Per channel file: its calibration (as the macro applies it) and noise.
+    pub channels: BTreeMap<String, ChannelRecord>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArmRecord {
+    pub radius_m: f64,
+    /// ω0 of Eq. 6, rad/s (= 2π·arm_hz).
+    pub omega0_rad_s: f64,
+    /// θ where the integration started, at t = −preroll_s.
+    pub theta_start_deg: f64,
+    /// θ at the first sample, t = 0.
+    pub theta_first_sample_deg: f64,
+    /// Eq. 6 coefficients a_1..a_8 and b_1..b_8.
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TableRecord {
+    pub amplitude_deg: f64,
+    pub frequency_hz: f64,
+    pub phase_deg: f64,
+    pub harmonic2_ratio: f64,
+    pub harmonic2_phase_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IncidentalRecord {
+    pub yaw_mean_rad: f64,
+    pub yaw_amp_rad: f64,
+    pub yaw_phase_deg: f64,
+    pub roll_mean_rad: f64,
+    pub roll_amp_rad: f64,
+    pub roll_phase_deg: f64,
+    pub pitch_mean_rad: f64,
+    pub pitch_amp_rad: f64,
+    pub pitch_phase_deg: f64,
+    pub rx_m: f64,
+    pub rz_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DataSystemRecord {
+    pub sample_hz: f64,
+    pub internal_hz: f64,
+    pub preroll_s: f64,
+    pub filter_order: u32,
+    pub filter_corner_hz: f64,
+    pub arm_encoder_limit: f64,
+    pub gravity_m_s2: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlybackRecord {
+    /// 0-based sample indices of roti.mg2 caught in the fly-back.
+    pub indices: Vec<usize>,
+    /// The garbage counts written there.
+    pub counts: Vec<i16>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelRecord {
+    pub quantity: String,
+    pub units: String,
+    pub filtered: bool,
+    pub calibration: Calibration,
+    /// White noise rms in `units` (before noise_scale... after: as used).
+    pub noise_rms: f64,
+    /// Samples clipped to the 2-byte range.
+    pub clipped: usize,
+}
+
+/// The exact motion at one sample instant (one row of truth.csv).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TruthRow {
+    pub t_s: f64,
+    pub theta_deg: f64,
+    pub phi_deg: f64,
+    pub strap_fore_m_s2: f64,
+    pub strap_lat_m_s2: f64,
+    pub strap_vert_m_s2: f64,
+    pub level_fore_m_s2: f64,
+    pub level_lat_m_s2: f64,
+    pub level_vert_m_s2: f64,
+    pub pitch_deg: f64,
+    pub roll_deg: f64,
+    pub yaw_deg: f64,
+    pub pitch_rate_deg_s: f64,
+    pub roll_rate_deg_s: f64,
+    pub yaw_rate_deg_s: f64,
+}
+
+/// truth.csv's header row.
+pub const TRUTH_HEADER: &str = "t_s,theta_deg,phi_deg,strap_fore_m_s2,strap_lat_m_s2,strap_vert_m_s2,level_fore_m_s2,level_lat_m_s2,level_vert_m_s2,pitch_deg,roll_deg,yaw_deg,pitch_rate_deg_s,roll_rate_deg_s,yaw_rate_deg_s";
+
+impl TruthRow {
+    pub fn values(&self) -> [f64; 15] {
+        [
+            self.t_s,
+            self.theta_deg,
+            self.phi_deg,
+            self.strap_fore_m_s2,
+            self.strap_lat_m_s2,
+            self.strap_vert_m_s2,
+            self.level_fore_m_s2,
+            self.level_lat_m_s2,
+            self.level_vert_m_s2,
+            self.pitch_deg,
+            self.roll_deg,
+            self.yaw_deg,
+            self.pitch_rate_deg_s,
+            self.roll_rate_deg_s,
+            self.yaw_rate_deg_s,
+        ]
+    }
+}
+
+/// truth.csv as text (shortest round-trip decimal form: byte-identical runs).
+pub fn truth_csv(rows: &[TruthRow]) -> String {
+    let mut text = String::with_capacity(rows.len() * 200);
+    text.push_str(TRUTH_HEADER);
+    text.push('\n');
+    for row in rows {
+        for (i, v) in row.values().iter().enumerate() {
+            if i > 0 {
+                text.push(',');
+            }
+            let _ = write!(text, "{v}");
+        }
+        text.push('\n');
+    }
+    text
+}
