@@ -1,1 +1,358 @@
-//! armfit placeholder
+//! The memo's FORTRAN step ("armfit"): from the arm-angle channel alone,
+//! repair the samples caught in the encoder's fly-back, then find ω0 and the
+//! Fourier coefficients a_n, b_n of Eq. 6, ω = ω0 [1 + Σ a_n sin nθ + b_n cos nθ].
+//!
+//! Rather than the memo's mean ω per 1° bin (which needs a numerical
+//! derivative over 14° steps and blurs the high harmonics), the fit is of
+//! time against unwrapped arm angle: dt/dθ = 1/ω(θ) is expanded as a Fourier
+//! series G(θ) = c0 + Σ c_n cos nθ + d_n sin nθ, whose integral is linear in
+//! its coefficients; ω(θ) = 1/G(θ) is then projected back onto Eq. 6's form.
+//! Rules kept: reads only `roti.mg2` and `limfr`; writes only `acoeff`,
+//! `bcoeff`, `freq` and `align`, each by atomic rename.
+
+use crate::dsp::butterworth::butterworth_phase_delay;
+use crate::dsp::delay::wrap_deg_180;
+use crate::io::{ascii, mg2, IoError};
+use crate::rig::constants::{ARM_HARMONICS, FILTER_CORNER_HZ, FILTER_ORDER, SAMPLE_HZ};
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Harmonics of dt/dθ fitted at most (products of Eq. 6's 8 harmonics reach 16).
+const MAX_FIT_HARMONICS: usize = 16;
+/// Fewest samples accepted.
+const MIN_POINTS: usize = 64;
+
+/// A failure of armfit, naming the file concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum ArmfitError {
+    #[error(transparent)]
+    Io(#[from] IoError),
+    #[error("'{path}': the arm encoder limit {limit} must be a positive count")]
+    BadLimit { path: PathBuf, limit: f64 },
+    #[error("'{path}' holds {found} samples; armfit needs at least {needed}")]
+    TooFewPoints {
+        path: PathBuf,
+        found: usize,
+        needed: usize,
+    },
+    #[error("'{path}': the arm does not rotate (median step {median_step_deg:.4}° per sample, {turns:.2} turns in the record)")]
+    NoRotation {
+        path: PathBuf,
+        median_step_deg: f64,
+        turns: f64,
+    },
+    #[error("'{path}': only {samples_per_turn:.1} samples per arm turn; the 8 harmonics of Eq. 6 need at least 17")]
+    ArmTooFast {
+        path: PathBuf,
+        samples_per_turn: f64,
+    },
+    #[error("'{path}': the least-squares fit is singular")]
+    Singular { path: PathBuf },
+}
+
+/// armfit's findings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmfitReport {
+    /// ω0 of Eq. 6 (the θ-average of ω), rad/s.
+    pub omega0_rad_s: f64,
+    /// Time for one turn, s.
+    pub period_s: f64,
+    /// a_1..a_8 and b_1..b_8 of Eq. 6.
+    pub a: [f64; ARM_HARMONICS],
+    pub b: [f64; ARM_HARMONICS],
+    /// Rms misfit of the arm angle, degrees (quantisation alone gives 0.025°).
+    pub residual_deg: f64,
+    /// 0-based indices of the samples repaired as fly-back garbage.
+    pub repaired: Vec<usize>,
+    /// Samples used and turns covered.
+    pub points: usize,
+    pub turns: f64,
+    /// Harmonics of dt/dθ used in the fit.
+    pub fit_harmonics: usize,
+    /// Phase delay of the data system's filter at the fitted arm frequency, s:
+    /// the shift that lines the unfiltered arm angle up with filtered channels.
+    pub filter_delay_s: f64,
+}
+
+impl fmt::Display for ArmfitReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "arm: ω0 = {:.6} rad/s ({:.5} Hz), period {:.4} s, {} points, {:.1} turns",
+            self.omega0_rad_s,
+            self.omega0_rad_s / (2.0 * PI),
+            self.period_s,
+            self.points,
+            self.turns
+        )?;
+        writeln!(f, " n        a_n         b_n")?;
+        for n in 0..ARM_HARMONICS {
+            writeln!(f, "{:2} {:+11.6} {:+11.6}", n + 1, self.a[n], self.b[n])?;
+        }
+        writeln!(
+            f,
+            "fit residual {:.4}° rms ({} harmonics of dt/dθ)",
+            self.residual_deg, self.fit_harmonics
+        )?;
+        if self.repaired.is_empty() {
+            writeln!(f, "no fly-back samples")?;
+        } else {
+            let list: Vec<String> = self.repaired.iter().map(|i| (i + 1).to_string()).collect();
+            writeln!(
+                f,
+                "repaired fly-back samples (1-based): {}",
+                list.join(", ")
+            )?;
+        }
+        write!(
+            f,
+            "filter delay at the arm frequency: {:.4} s (the macros' 2-sample shift is {:.4} s)",
+            self.filter_delay_s,
+            2.0 / SAMPLE_HZ
+        )
+    }
+}
+
+/// Runs armfit on a trial folder: reads `roti.mg2` and `limfr`, writes
+/// `acoeff`, `bcoeff` (8 numbers each), `freq` (ω0, rad/s) and `align` (the
+/// filter's phase delay at the arm frequency, s), and returns the report.
+pub fn armfit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
+    let report = fit_folder(dir)?;
+    ascii::write_numbers(&dir.join("acoeff"), &report.a)?;
+    ascii::write_numbers(&dir.join("bcoeff"), &report.b)?;
+    ascii::write_numbers(&dir.join("freq"), &[report.omega0_rad_s])?;
+    ascii::write_numbers(&dir.join("align"), &[report.filter_delay_s])?;
+    Ok(report)
+}
+
+/// As [`armfit_folder`] but writes nothing.
+pub fn fit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
+    let limfr = dir.join("limfr");
+    let limit = ascii::read_numbers(&limfr)?[0];
+    if !(limit.is_finite() && limit > 0.0) {
+        return Err(ArmfitError::BadLimit { path: limfr, limit });
+    }
+    let roti = dir.join("roti.mg2");
+    let counts = mg2::read_i2(&roti)?;
+    fit_counts(&counts, limit, &roti)
+}
+
+/// The fit itself, on arm-encoder counts (θ = 360 − 360·D/limit); `source`
+/// names the data in errors.
+pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitReport, ArmfitError> {
+    let path = source.to_path_buf();
+    if counts.len() < MIN_POINTS {
+        return Err(ArmfitError::TooFewPoints {
+            path,
+            found: counts.len(),
+            needed: MIN_POINTS,
+        });
+    }
+    let mut angle_deg: Vec<f64> = counts
+        .iter()
+        .map(|&d| (360.0 - 360.0 * d as f64 / limit).rem_euclid(360.0))
+        .collect();
+    let steps: Vec<f64> = angle_deg
+        .windows(2)
+        .map(|w| wrap_deg_180(w[1] - w[0]))
+        .collect();
+    let median_step_deg = median(&steps);
+    let turns_estimate = median_step_deg * steps.len() as f64 / 360.0;
+    if median_step_deg <= 0.0 || turns_estimate < 2.0 {
+        return Err(ArmfitError::NoRotation {
+            path,
+            median_step_deg,
+            turns: turns_estimate,
+        });
+    }
+    let samples_per_turn = 360.0 / median_step_deg;
+    if samples_per_turn < 17.0 {
+        return Err(ArmfitError::ArmTooFast {
+            path,
+            samples_per_turn,
+        });
+    }
+    let repaired = repair_flybacks(&mut angle_deg);
+
+    // Unwrap to a continuous angle Θ (rad).
+    let mut unwrapped = Vec::with_capacity(angle_deg.len());
+    let mut total = angle_deg[0];
+    unwrapped.push(total.to_radians());
+    for w in angle_deg.windows(2) {
+        total += wrap_deg_180(w[1] - w[0]);
+        unwrapped.push(total.to_radians());
+    }
+    let turns = (unwrapped[unwrapped.len() - 1] - unwrapped[0]) / (2.0 * PI);
+
+    // Harmonics of dt/dθ that the sampling can separate (aliasing in θ).
+    let fit_harmonics =
+        (((samples_per_turn - 1.0) / 2.0).floor() as usize).clamp(ARM_HARMONICS, MAX_FIT_HARMONICS);
+    let used: Vec<usize> = (0..unwrapped.len())
+        .filter(|i| !repaired.contains(i))
+        .collect();
+    let unknowns = 2 + 2 * fit_harmonics;
+    if used.len() < 3 * unknowns {
+        return Err(ArmfitError::TooFewPoints {
+            path,
+            found: used.len(),
+            needed: 3 * unknowns,
+        });
+    }
+
+    // t = t0 + c0 (Θ − Θm) + Σ c_n sin(nΘ)/n − d_n cos(nΘ)/n, by normal equations.
+    let theta_mean = used.iter().map(|&i| unwrapped[i]).sum::<f64>() / used.len() as f64;
+    let features = |theta: f64, row: &mut [f64]| {
+        row[0] = 1.0;
+        row[1] = theta - theta_mean;
+        let (s1, c1) = theta.sin_cos();
+        let (mut s, mut c) = (s1, c1);
+        for n in 1..=fit_harmonics {
+            row[2 * n] = s / n as f64;
+            row[2 * n + 1] = -c / n as f64;
+            let next = s * c1 + c * s1;
+            c = c * c1 - s * s1;
+            s = next;
+        }
+    };
+    let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
+    let mut rhs = DVector::<f64>::zeros(unknowns);
+    let mut row = vec![0.0; unknowns];
+    for &i in &used {
+        features(unwrapped[i], &mut row);
+        let t = i as f64 / SAMPLE_HZ;
+        for j in 0..unknowns {
+            rhs[j] += row[j] * t;
+            for k in j..unknowns {
+                normal[(j, k)] += row[j] * row[k];
+            }
+        }
+    }
+    for j in 0..unknowns {
+        for k in 0..j {
+            normal[(j, k)] = normal[(k, j)];
+        }
+    }
+    let coef = normal
+        .cholesky()
+        .ok_or(ArmfitError::Singular { path: path.clone() })?
+        .solve(&rhs);
+    let seconds_per_rad = coef[1];
+    if seconds_per_rad <= 0.0 {
+        return Err(ArmfitError::Singular { path });
+    }
+    let mut sum_sq = 0.0;
+    for &i in &used {
+        features(unwrapped[i], &mut row);
+        let model: f64 = row.iter().zip(coef.iter()).map(|(x, c)| x * c).sum();
+        sum_sq += (i as f64 / SAMPLE_HZ - model).powi(2);
+    }
+    // A time misfit δt is an angle misfit ω δt.
+    let residual_deg = (sum_sq / used.len() as f64).sqrt() / seconds_per_rad * 180.0 / PI;
+
+    // ω(θ) = 1/G(θ) on a fine grid, projected onto Eq. 6.
+    let grid = 1024;
+    let mut mean_omega = 0.0;
+    let mut sin_sums = [0.0; ARM_HARMONICS];
+    let mut cos_sums = [0.0; ARM_HARMONICS];
+    for j in 0..grid {
+        let theta = 2.0 * PI * j as f64 / grid as f64;
+        let mut g = seconds_per_rad;
+        for n in 1..=fit_harmonics {
+            let (s, c) = (n as f64 * theta).sin_cos();
+            g += coef[2 * n] * c + coef[2 * n + 1] * s;
+        }
+        let omega = 1.0 / g;
+        mean_omega += omega;
+        for n in 0..ARM_HARMONICS {
+            let (s, c) = ((n + 1) as f64 * theta).sin_cos();
+            sin_sums[n] += omega * s;
+            cos_sums[n] += omega * c;
+        }
+    }
+    mean_omega /= grid as f64;
+    let scale = 2.0 / (grid as f64 * mean_omega);
+    let a = sin_sums.map(|s| s * scale);
+    let b = cos_sums.map(|c| c * scale);
+    Ok(ArmfitReport {
+        omega0_rad_s: mean_omega,
+        period_s: 2.0 * PI * seconds_per_rad,
+        a,
+        b,
+        residual_deg,
+        repaired,
+        points: used.len(),
+        turns,
+        fit_harmonics,
+        filter_delay_s: butterworth_phase_delay(
+            FILTER_ORDER,
+            FILTER_CORNER_HZ,
+            mean_omega / (2.0 * PI),
+        ),
+    })
+}
+
+fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(|a, b| a.total_cmp(b));
+    sorted[sorted.len() / 2]
+}
+
+/// How far sample `i` lies from what its neighbours predict, degrees
+/// (midpoint inside, linear extrapolation at the ends).
+fn misfit_deg(angle_deg: &[f64], i: usize) -> f64 {
+    let n = angle_deg.len();
+    predicted_deg(angle_deg, i).map_or(0.0, |p| wrap_deg_180(angle_deg[i] - p).abs())
+        * if n >= 3 { 1.0 } else { 0.0 }
+}
+
+fn predicted_deg(angle_deg: &[f64], i: usize) -> Option<f64> {
+    let n = angle_deg.len();
+    if n < 3 {
+        return None;
+    }
+    Some(if i == 0 {
+        angle_deg[1] - wrap_deg_180(angle_deg[2] - angle_deg[1])
+    } else if i == n - 1 {
+        angle_deg[n - 2] + wrap_deg_180(angle_deg[n - 2] - angle_deg[n - 3])
+    } else {
+        angle_deg[i - 1] + 0.5 * wrap_deg_180(angle_deg[i + 1] - angle_deg[i - 1])
+    })
+}
+
+/// Finds and repairs fly-back samples from the arm-angle sequence itself:
+/// repeatedly takes the sample furthest from its neighbours' prediction and,
+/// while that misfit exceeds 2° + 10 × the median misfit (the arm's own
+/// curvature), replaces it by the prediction. Returns the repaired indices.
+fn repair_flybacks(angle_deg: &mut [f64]) -> Vec<usize> {
+    let n = angle_deg.len();
+    let mut misfits: Vec<f64> = (0..n).map(|i| misfit_deg(angle_deg, i)).collect();
+    let threshold = 2.0 + 10.0 * median(&misfits);
+    let mut repaired = Vec::new();
+    while repaired.len() < n / 10 {
+        let (worst, &largest) = misfits
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("n ≥ 64");
+        if largest <= threshold {
+            break;
+        }
+        if let Some(p) = predicted_deg(angle_deg, worst) {
+            angle_deg[worst] = p.rem_euclid(360.0);
+        }
+        repaired.push(worst);
+        let nearby = worst.saturating_sub(2)..(worst + 3).min(n);
+        for (j, misfit) in misfits
+            .iter_mut()
+            .enumerate()
+            .take(nearby.end)
+            .skip(nearby.start)
+        {
+            *misfit = misfit_deg(angle_deg, j);
+        }
+    }
+    repaired.sort_unstable();
+    repaired
+}

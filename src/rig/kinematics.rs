@@ -9,7 +9,7 @@
 
 use super::constants::GRAVITY_M_S2;
 use super::incidental::IncidentalMotion;
-use super::rotation::{attitude, rotation_with_derivatives, unskew, Axis};
+use super::rotation::{attitude, rotation_with_derivatives, Axis};
 use super::spec::TableKind;
 use nalgebra::{Matrix3, Vector3};
 
@@ -160,20 +160,55 @@ impl RigGeometry {
 
     /// The sensor's exact motion for the given shaft state.
     pub fn motion(&self, state: &ShaftState) -> SensorMotion {
-        let (s, c) = state.theta_rad.sin_cos();
+        let inc = &self.incidental;
+        let theta = state.theta_rad;
+        // Angles of B = Rz(ψa) Rx(ψb) Ry(ψc) and their θ-derivatives.
+        let psi_a = inc.yaw.value_and_derivatives(theta).map(|v| -v);
+        let psi_b = inc.pitch.value_and_derivatives(theta);
+        let psi_c = inc.roll.value_and_derivatives(theta).map(|v| -v);
+        let [a0, a1, a2] = rotation_with_derivatives(Axis::Z, psi_a[0]);
+        let [b0, b1, b2] = rotation_with_derivatives(Axis::X, psi_b[0]);
+        let [c0, c1, c2] = rotation_with_derivatives(Axis::Y, psi_c[0]);
+        // (M(ψ(θ)) v(θ))' and '' by the chain and product rules, as vectors.
+        let apply = |m: [Matrix3<f64>; 3], psi: [f64; 3], v: [Vector3<f64>; 3]| {
+            let [m0, m1, m2] = m;
+            let m1v0 = m1 * v[0];
+            [
+                m0 * v[0],
+                m1v0 * psi[1] + m0 * v[1],
+                m2 * v[0] * (psi[1] * psi[1])
+                    + m1v0 * psi[2]
+                    + m1 * v[1] * (2.0 * psi[1])
+                    + m0 * v[2],
+            ]
+        };
+        let r = [self.offset(), Vector3::zeros(), Vector3::zeros()];
+        let offset = apply(
+            [a0, a1, a2],
+            psi_a,
+            apply([b0, b1, b2], psi_b, apply([c0, c1, c2], psi_c, r)),
+        );
+        let (s, c) = theta.sin_cos();
         let radius = self.radius_m;
-        let [b0, b1, b2] = incidental_rotation(&self.incidental, state.theta_rad);
-        let [t0, t1] = table_rotation(self.table, state.phi_rad);
-        let r = self.offset();
-        let position_m = Vector3::new(0.0, radius * s, radius * c) + b0 * r;
-        let dp = Vector3::new(0.0, radius * c, -radius * s) + b1 * r;
-        let ddp = Vector3::new(0.0, -radius * s, -radius * c) + b2 * r;
+        let position_m = Vector3::new(0.0, radius * s, radius * c) + offset[0];
+        let dp = Vector3::new(0.0, radius * c, -radius * s) + offset[1];
+        let ddp = Vector3::new(0.0, -radius * s, -radius * c) + offset[2];
         // Eq. 9 without its approximations: d²P/dt² = P'' ω² + P' θ̈.
         let acceleration_m_s2 =
             ddp * (state.omega_rad_s * state.omega_rad_s) + dp * state.theta_accel_rad_s2;
-        let body_to_lab = b0 * t0;
-        let body_dot = b1 * t0 * state.omega_rad_s + b0 * t1 * state.phi_rate_rad_s;
-        let body_rate_rad_s = unskew(&(body_to_lab.transpose() * body_dot));
+        let [t0, _] = table_rotation(self.table, state.phi_rad);
+        let body_to_lab = a0 * b0 * c0 * t0;
+        // Body rate: each factor's rate about its own axis, carried to body axes.
+        let (table_axis, table_rate) = match self.table {
+            TableKind::Horiz => (Vector3::z(), -state.phi_rate_rad_s),
+            TableKind::Vert => (Vector3::x(), state.phi_rate_rad_s),
+        };
+        let w = state.omega_rad_s;
+        let tc = (c0 * t0).transpose();
+        let body_rate_rad_s = tc * (b0.transpose() * Vector3::z()) * (psi_a[1] * w)
+            + tc * Vector3::x() * (psi_b[1] * w)
+            + t0.transpose() * Vector3::y() * (psi_c[1] * w)
+            + table_axis * table_rate;
         SensorMotion {
             position_m,
             acceleration_m_s2,
