@@ -1,9 +1,12 @@
 //! MAGIC reborn: the frame engine, trial-file I/O and the Rhai macro layer
-//! of DREP Technical Memorandum 90-14's sensor-evaluation workflow.
+//! of DREP Technical Memorandum 90-14's sensor-evaluation workflow, with the
+//! rig's digital twin, the arm-speed fit, and the memo's figures.
 
+pub mod armfit;
 pub mod cli;
 pub mod dsp;
 pub mod frames;
 pub mod io;
 pub mod plot;
+pub mod rig;
 pub mod script;
