@@ -194,7 +194,11 @@ fn every_table_command_is_callable_from_scripts() {
             &c.signature[c.signature.find('(').unwrap() + 1..c.signature.find(')').unwrap()];
         let flat: String = inside.split('[').next().unwrap().to_string()
             + if inside.contains('[') { "F" } else { "" };
-        let arity = flat.split(',').count();
+        let arity = if flat.trim().is_empty() {
+            0
+        } else {
+            flat.split(',').count()
+        };
         let call = format!("{}({});", c.name, vec!["999"; arity].join(", "));
         if let Err(err) = s.run_source("probe.rhai", &call) {
             assert!(

@@ -64,7 +64,10 @@ fn filter_delay_and_corner_gain() {
         .collect();
     let output = low_pass(6, 1.0, sample_hz, &input).unwrap();
     let (_, gain) = measured_delay(&input[6000..], &output[6000..], sample_hz, 20.0, 1.0);
-    assert!((gain - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01, "gain at 1 Hz {gain}");
+    assert!(
+        (gain - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01,
+        "gain at 1 Hz {gain}"
+    );
 }
 
 fn small_spec(sensor: SensorKind, table: TableKind, seed: u64) -> TrialSpec {

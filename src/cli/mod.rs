@@ -2,6 +2,7 @@
 //! Nothing here computes; every subcommand is a thin call into a module.
 
 mod run;
+mod trial;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -18,6 +19,10 @@ pub struct Cli {
 enum Command {
     /// Run a script (and the macros it calls) on one trial folder.
     Run(run::RunArgs),
+    /// Simulate a trial on the rig's digital twin and write its folder.
+    Simulate(trial::SimulateArgs),
+    /// Fit the arm's speed (the memo's FORTRAN step): writes acoeff, bcoeff, freq.
+    Armfit(trial::ArmfitArgs),
     /// List the built-in and user macros with a one-line summary each.
     Macros(MacroArgs),
     /// List every script command, or show one in full.
@@ -48,6 +53,8 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run::run(args),
+        Command::Simulate(args) => trial::simulate(args),
+        Command::Armfit(args) => trial::armfit(args),
         Command::Macros(args) => list_macros(args),
         Command::Help(args) => help(args),
     };

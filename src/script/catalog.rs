@@ -541,6 +541,30 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    Command {
+        name: "armfit",
+        signature: "armfit() -> #{omega0, period, residual_deg, repaired, filter_delay_s}",
+        group: Group::Rig,
+        summary: "fit the arm's speed from the data folder's roti.mg2 and limfr (the memo's FORTRAN step)",
+        rules: "The same fit as `magic armfit DIR`, but it writes nothing: scripts may not write \
+                into the data folder. `omega0` is in rad/s (what `accs` takes), `repaired` counts \
+                the fly-back samples mended, `filter_delay_s` is the data system's delay at the \
+                arm frequency (times 3 for `arm_delay` in samples).",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("armfit", move || -> RhaiResult<Map> {
+                let dir = s.sandbox.read_path("armfit", ".").or_else(fail)?;
+                let report = crate::armfit::fit_folder(&dir).or_else(|e| fail(format!("armfit: {e}")))?;
+                let mut m = Map::new();
+                m.insert("omega0".into(), report.omega0_rad_s.into());
+                m.insert("period".into(), report.period_s.into());
+                m.insert("residual_deg".into(), report.residual_deg.into());
+                m.insert("repaired".into(), (report.repaired.len() as i64).into());
+                m.insert("filter_delay_s".into(), report.filter_delay_s.into());
+                Ok(m)
+            });
+        },
+    },
 ];
 
 fn frame_frame_scalar(engine: &mut Engine, shared: &Rc<Shared>) {

@@ -1,0 +1,80 @@
+//! `magic simulate` and `magic armfit`: make a trial folder, fit its arm speed.
+
+use crate::rig::{self, SensorKind, TableKind, TrialSpec};
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// The sensor: gyro, watson, humino, schinc or schacc.
+    #[arg(long)]
+    pub sensor: SensorKind,
+    /// The table: horiz (yawing) or vert (pitching).
+    #[arg(long)]
+    pub table: TableKind,
+    /// Mean arm rotation frequency, Hz (the rig: 0.06 to 0.15).
+    #[arg(long)]
+    pub arm_hz: f64,
+    /// Table drive frequency, Hz.
+    #[arg(long)]
+    pub table_hz: f64,
+    /// Table oscillation amplitude, degrees.
+    #[arg(long, default_value_t = 20.0)]
+    pub amplitude: f64,
+    /// Samples per channel at 3 Hz.
+    #[arg(long, default_value_t = 2048)]
+    pub points: usize,
+    /// Random seed: the same seed gives byte-identical files.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Noise scale: 1 is what the memo's sensors show, 0 none.
+    #[arg(long, default_value_t = 1.0)]
+    pub noise: f64,
+    /// The trial folder to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an existing trial in the folder (its recordings are deleted).
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+pub fn simulate(args: SimulateArgs) -> Result<(), String> {
+    let spec = TrialSpec {
+        amplitude_deg: args.amplitude,
+        points: args.points,
+        seed: args.seed,
+        noise_scale: args.noise,
+        ..TrialSpec::new(args.sensor, args.table, args.arm_hz, args.table_hz)
+    };
+    let summary =
+        rig::simulate(&spec, &args.out, args.overwrite).map_err(|e| format!("error: {e}"))?;
+    println!(
+        "wrote {} ({} points): {}",
+        summary.dir.display(),
+        summary.points,
+        summary.files.join(", ")
+    );
+    if !summary.flyback_indices.is_empty() {
+        println!(
+            "planted {} arm-angle samples caught in the fly-back",
+            summary.flyback_indices.len()
+        );
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct ArmfitArgs {
+    /// A trial folder holding roti.mg2 and limfr.
+    pub dir: PathBuf,
+}
+
+pub fn armfit(args: ArmfitArgs) -> Result<(), String> {
+    let report = crate::armfit::armfit_folder(&args.dir).map_err(|e| format!("error: {e}"))?;
+    println!("{report}");
+    println!(
+        "wrote acoeff, bcoeff, freq and align in {}",
+        args.dir.display()
+    );
+    Ok(())
+}
