@@ -12,6 +12,7 @@ pub mod catalog;
 mod error;
 pub mod macros;
 mod paths;
+pub mod plotting;
 
 pub use error::{Location, ScriptError};
 pub use macros::MacroDef;
@@ -135,6 +136,7 @@ impl Session {
         let mut engine = Engine::new();
         apply_limits(&mut engine, &options.limits, &shared);
         catalog::register_all(&mut engine, &shared);
+        plotting::register(&mut engine, &shared);
 
         let mut sources = HashMap::new();
         for def in &macro_defs {
