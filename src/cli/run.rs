@@ -103,6 +103,14 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         print_value(&value);
     }
     if let (Some(frames), Some(path)) = (dump, args.dump_csv) {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|e| {
+                format!(
+                    "error: --dump-csv: cannot create '{}': {e}",
+                    parent.display()
+                )
+            })?;
+        }
         session
             .workspace()
             .writecsv(&path, &frames)

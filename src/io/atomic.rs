@@ -5,7 +5,9 @@ use std::io::Write;
 use std::path::Path;
 
 /// Writes `bytes` to `path` so that readers see either the old file or the
-/// complete new one, never a partial write.
+/// complete new one, never a partial write. No fsync: the rename protects
+/// against magic failing mid-write, and an fsync per file would cost more
+/// than a whole analysis (tens of milliseconds on this machine).
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     let dir = path
         .parent()
@@ -19,7 +21,6 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;
         file.write_all(bytes)?;
-        file.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
     result.map_err(|e| {

@@ -95,18 +95,28 @@ pub fn read_column(path: &Path, column: &CsvColumn) -> Result<Vec<f64>, IoError>
 }
 
 /// Writes a table as CSV by atomic rename. Numbers are written in Rust's
-/// shortest round-trip form, so reading them back gives the same `f64`.
+/// shortest round-trip form, so reading them back gives the same `f64`; they
+/// never need quoting, so rows are formatted directly (a 40-frame dump of a
+/// 2048-point trial is 80 000 numbers).
 pub fn write_table(path: &Path, table: &Table) -> Result<(), IoError> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    let fail = |e: csv::Error| csv_error(path, e.to_string());
-    writer.write_record(&table.header).map_err(fail)?;
-    for row in &table.rows {
-        writer
-            .write_record(row.iter().map(|v| v.to_string()))
-            .map_err(fail)?;
-    }
-    let bytes = writer
+    use std::fmt::Write as _;
+    let mut header = csv::Writer::from_writer(Vec::new());
+    header
+        .write_record(&table.header)
+        .map_err(|e| csv_error(path, e.to_string()))?;
+    let header = header
         .into_inner()
         .map_err(|e| csv_error(path, e.to_string()))?;
-    atomic::write(path, &bytes)
+    let mut text = String::from_utf8(header).map_err(|e| csv_error(path, e.to_string()))?;
+    text.reserve(table.rows.len() * table.header.len() * 20);
+    for row in &table.rows {
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                text.push(',');
+            }
+            let _ = write!(text, "{v}");
+        }
+        text.push('\n');
+    }
+    atomic::write(path, text.as_bytes())
 }
