@@ -7,6 +7,7 @@ pub mod cli;
 pub mod dsp;
 pub mod frames;
 pub mod io;
+pub mod paper;
 pub mod plot;
 pub mod rig;
 pub mod script;

@@ -1,6 +1,7 @@
 //! The command line: parses arguments (clap) and dispatches to the library.
 //! Nothing here computes; every subcommand is a thin call into a module.
 
+mod paper;
 mod run;
 mod trial;
 
@@ -23,6 +24,8 @@ enum Command {
     Simulate(trial::SimulateArgs),
     /// Fit the arm's speed (the memo's FORTRAN step): writes acoeff, bcoeff, freq.
     Armfit(trial::ArmfitArgs),
+    /// Simulate the memo's trials and draw Figures 5, 7-17 and 19-30 with a report.
+    Paper(paper::PaperArgs),
     /// List the built-in and user macros with a one-line summary each.
     Macros(MacroArgs),
     /// List every script command, or show one in full.
@@ -55,6 +58,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Simulate(args) => trial::simulate(args),
         Command::Armfit(args) => trial::armfit(args),
+        Command::Paper(args) => paper::paper(args),
         Command::Macros(args) => list_macros(args),
         Command::Help(args) => help(args),
     };

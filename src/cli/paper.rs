@@ -1,0 +1,47 @@
+//! `magic paper`: the memo's figures and a report from simulated trials.
+
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct PaperArgs {
+    /// Output folder for fig05.png … fig30.png, report.md, report.html and the trials.
+    #[arg(long, default_value = "out/paper")]
+    out: PathBuf,
+    /// Worker threads (0 = one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn paper(args: PaperArgs) -> Result<(), String> {
+    let report = crate::paper::generate(&crate::paper::PaperOptions {
+        out_dir: args.out,
+        progress: !args.quiet,
+        threads: args.threads,
+    })?;
+    let slowest = report
+        .figure_times
+        .iter()
+        .max()
+        .copied()
+        .unwrap_or_default();
+    let mean = report
+        .figure_times
+        .iter()
+        .map(|d| d.as_secs_f64())
+        .sum::<f64>()
+        / report.figure_times.len().max(1) as f64;
+    println!(
+        "wrote {} figures, {} and {} in {:.2} s (one figure: {:.0} ms on average, {:.0} ms at most)",
+        report.figures.len(),
+        report.report_md.display(),
+        report.report_html.display(),
+        report.total.as_secs_f64(),
+        mean * 1000.0,
+        slowest.as_secs_f64() * 1000.0
+    );
+    Ok(())
+}

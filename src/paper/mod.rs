@@ -1,0 +1,335 @@
+//! `magic paper`: the memo's figures from simulated trials. Each trial of
+//! MAGIC-NOTES §5 is simulated on the rig's digital twin with a fixed seed,
+//! fitted by armfit, and analysed by the real example script
+//! (`examples/*.rhai`, embedded); the figures are drawn from the frames the
+//! scripts leave, and `report.md` / `report.html` gather them with the
+//! scripts' summary numbers and the Schaevitz gain/delay table.
+
+pub mod figures;
+mod report;
+
+use crate::rig::{SensorKind, TableKind, TrialSpec};
+use crate::script::{Session, SessionOptions};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+pub use report::base64_encode;
+
+/// What to generate and where.
+#[derive(Debug, Clone)]
+pub struct PaperOptions {
+    /// Output folder: figures, reports, and the simulated trials under `trials/`.
+    pub out_dir: PathBuf,
+    /// Show a progress bar on stderr.
+    pub progress: bool,
+    /// Worker threads (0 = the machine's parallelism).
+    pub threads: usize,
+}
+
+impl Default for PaperOptions {
+    fn default() -> Self {
+        PaperOptions {
+            out_dir: PathBuf::from("out/paper"),
+            progress: false,
+            threads: 0,
+        }
+    }
+}
+
+/// One trial of MAGIC-NOTES §5.
+#[derive(Debug, Clone, Copy)]
+pub struct TrialDef {
+    /// Folder name under `trials/`, and the key figures use.
+    pub key: &'static str,
+    pub sensor: SensorKind,
+    pub table: TableKind,
+    pub arm_hz: f64,
+    pub table_hz: f64,
+    pub amplitude_deg: f64,
+    pub seed: u64,
+    /// The example script run on it.
+    pub script: &'static str,
+}
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+fn def(
+    key: &'static str,
+    sensor: SensorKind,
+    table: TableKind,
+    arm_hz: f64,
+    table_hz: f64,
+    amplitude_deg: f64,
+    seed: u64,
+) -> TrialDef {
+    TrialDef {
+        key,
+        sensor,
+        table,
+        arm_hz,
+        table_hz,
+        amplitude_deg,
+        seed,
+        script: sensor.name(),
+    }
+}
+
+/// The trials behind the figures, with fixed seeds.
+pub fn trials() -> Vec<TrialDef> {
+    use SensorKind::*;
+    use TableKind::*;
+    vec![
+        def(
+            "gyro_h",
+            Gyro,
+            Horiz,
+            0.740 / TWO_PI,
+            0.837 / TWO_PI,
+            19.7,
+            7,
+        ),
+        def("gyro_v", Gyro, Vert, 0.12, 0.16, 20.0, 13),
+        def(
+            "watson_h",
+            Watson,
+            Horiz,
+            0.758 / TWO_PI,
+            1.06 / TWO_PI,
+            20.0,
+            19,
+        ),
+        def("watson_v", Watson, Vert, 0.12, 0.12, 20.0, 21),
+        def("humino_012", Humino, Vert, 0.16, 0.12, 20.0, 22),
+        def("humino_030", Humino, Vert, 0.16, 0.30, 20.0, 23),
+        def("schinc_011", Schinc, Vert, 0.16, 0.11, 20.0, 24),
+        def("schinc_021", Schinc, Vert, 0.16, 0.21, 20.0, 25),
+        def("schinc_031", Schinc, Vert, 0.16, 0.31, 20.0, 26),
+        def("schacc_h_031", Schacc, Horiz, 0.12, 0.31, 20.0, 27),
+        def("schacc_h_020", Schacc, Horiz, 0.16, 0.20, 20.0, 28),
+        def("schacc_v_032", Schacc, Vert, 0.096, 0.32, 20.0, 29),
+        def("schacc_v_020", Schacc, Vert, 0.16, 0.20, 20.0, 30),
+    ]
+}
+
+fn example_source(sensor: SensorKind) -> &'static str {
+    match sensor {
+        SensorKind::Gyro => include_str!("../../examples/gyro.rhai"),
+        SensorKind::Watson => include_str!("../../examples/watson.rhai"),
+        SensorKind::Humino => include_str!("../../examples/humino.rhai"),
+        SensorKind::Schinc => include_str!("../../examples/schinc.rhai"),
+        SensorKind::Schacc => include_str!("../../examples/schacc.rhai"),
+    }
+}
+
+/// The frames a trial left after its script, over the script's final point
+/// range: x in seconds and the values of each frame kept.
+#[derive(Debug, Clone)]
+pub struct TrialResult {
+    pub def: TrialDef,
+    pub dir: PathBuf,
+    /// The example script's returned map, as (name, value) pairs.
+    pub summary: Vec<(String, f64)>,
+    pub x: Vec<f64>,
+    pub frames: BTreeMap<i64, Vec<f64>>,
+    pub omega0_rad_s: f64,
+    pub filter_delay_s: f64,
+}
+
+impl TrialResult {
+    pub fn frame(&self, n: i64) -> &[f64] {
+        self.frames.get(&n).map_or(&[], |v| v.as_slice())
+    }
+}
+
+/// Frames kept from every trial (cheap: 2048 points each).
+const KEPT_FRAMES: &[i64] = &[
+    2, 6, 9, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 51, 52, 53, 54, 56,
+];
+
+/// Simulates, fits and analyses one trial.
+pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, String> {
+    let dir = trials_dir.join(def.key);
+    let mut spec = TrialSpec::new(def.sensor, def.table, def.arm_hz, def.table_hz);
+    spec.amplitude_deg = def.amplitude_deg;
+    spec.seed = def.seed;
+    crate::rig::simulate(&spec, &dir, true)
+        .map_err(|e| format!("paper: simulating {}: {e}", def.key))?;
+    let fit = crate::armfit::armfit_folder(&dir)
+        .map_err(|e| format!("paper: armfit of {}: {e}", def.key))?;
+    let mut session = Session::new(SessionOptions {
+        data_dir: dir.clone(),
+        out_dir: dir.join("out"),
+        ..Default::default()
+    })
+    .map_err(|e| format!("paper: {}: {e}", def.key))?;
+    let plate = if def.table == TableKind::Horiz { 1 } else { 0 };
+    session.set_var("plate", rhai::Dynamic::from_int(plate));
+    let label = format!("examples/{}.rhai", def.script);
+    let value = session
+        .run_source(&label, example_source(def.sensor))
+        .map_err(|e| format!("paper: {label} on {}: {e}", def.key))?;
+    let mut summary = Vec::new();
+    if let Some(map) = value.try_cast::<rhai::Map>() {
+        for (k, v) in map {
+            let x = v
+                .as_float()
+                .ok()
+                .or_else(|| v.as_int().ok().map(|i| i as f64));
+            if let Some(x) = x {
+                summary.push((k.to_string(), x));
+            }
+        }
+    }
+    let ws = session.workspace();
+    let range = ws.range();
+    let mut x = Vec::new();
+    let mut frames = BTreeMap::new();
+    for &n in KEPT_FRAMES {
+        if let Ok((fx, fy)) = crate::script::plotting::frame_xy(&ws, "paper", n) {
+            if x.is_empty() {
+                x = fx;
+            }
+            frames.insert(n, fy);
+        }
+    }
+    if x.is_empty() {
+        return Err(format!("paper: {} left no frames over {range}", def.key));
+    }
+    Ok(TrialResult {
+        def: *def,
+        dir,
+        summary,
+        x,
+        frames,
+        omega0_rad_s: fit.omega0_rad_s,
+        filter_delay_s: fit.filter_delay_s,
+    })
+}
+
+/// What `generate` wrote.
+#[derive(Debug, Clone)]
+pub struct PaperReport {
+    /// (figure number, path), in order.
+    pub figures: Vec<(u32, PathBuf)>,
+    pub report_md: PathBuf,
+    pub report_html: PathBuf,
+    /// Time to render and save each figure.
+    pub figure_times: Vec<Duration>,
+    pub total: Duration,
+}
+
+/// Runs `jobs` on `threads` workers, keeping the order of the results.
+fn parallel<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    job: impl Fn(&T) -> R + Sync,
+    tick: impl Fn() + Sync,
+) -> Vec<R> {
+    let next = Mutex::new(0usize);
+    let results: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1).min(items.len().max(1)) {
+            scope.spawn(|| loop {
+                let i = {
+                    let mut n = next.lock().expect("no panics hold it");
+                    let i = *n;
+                    *n += 1;
+                    i
+                };
+                if i >= items.len() {
+                    break;
+                }
+                let r = job(&items[i]);
+                results.lock().expect("no panics hold it")[i] = Some(r);
+                tick();
+            });
+        }
+    });
+    results
+        .into_inner()
+        .expect("no panics hold it")
+        .into_iter()
+        .map(|r| r.expect("every item ran"))
+        .collect()
+}
+
+/// Simulates every trial, draws Figures 5, 7-17 and 19-30, writes the reports.
+pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
+    let started = Instant::now();
+    let out = &options.out_dir;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("paper: cannot create '{}': {e}", out.display()))?;
+    let trials_dir = out.join("trials");
+    let threads = if options.threads == 0 {
+        std::thread::available_parallelism().map_or(2, |n| n.get())
+    } else {
+        options.threads
+    };
+    let defs = trials();
+    let n_figures = figures::FIGURE_NUMBERS.len();
+    let bar = if options.progress {
+        let bar = indicatif::ProgressBar::new((defs.len() + n_figures + 1) as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg}")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_prefix("magic paper");
+        bar.set_message("simulating trials");
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+
+    let results = parallel(&defs, threads, |d| run_trial(d, &trials_dir), || bar.inc(1));
+    let mut trials = BTreeMap::new();
+    for r in results {
+        let r = r?;
+        trials.insert(r.def.key, r);
+    }
+
+    bar.set_message("drawing figures");
+    let specs = figures::build_all(&trials)?;
+    let rendered = parallel(
+        &specs,
+        threads,
+        |spec| {
+            let t = Instant::now();
+            let path = out.join(format!("fig{:02}.png", spec.number));
+            let r = spec
+                .figure
+                .render_png()
+                .map_err(|e| e.to_string())
+                .and_then(|bytes| {
+                    crate::io::atomic::write(&path, &bytes)
+                        .map_err(|e| e.to_string())
+                        .map(|_| bytes)
+                });
+            (spec.number, path, r, t.elapsed())
+        },
+        || bar.inc(1),
+    );
+    let mut figures_out = Vec::new();
+    let mut figure_times = Vec::new();
+    let mut images = Vec::new();
+    for (number, path, r, t) in rendered {
+        let bytes = r.map_err(|e| format!("paper: Figure {number}: {e}"))?;
+        figures_out.push((number, path));
+        figure_times.push(t);
+        images.push(bytes);
+    }
+
+    bar.set_message("writing reports");
+    let (md, html) = report::write(out, &specs, &images, &trials)?;
+    bar.inc(1);
+    bar.finish_and_clear();
+    Ok(PaperReport {
+        figures: figures_out,
+        report_md: md,
+        report_html: html,
+        figure_times,
+        total: started.elapsed(),
+    })
+}

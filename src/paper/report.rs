@@ -1,0 +1,225 @@
+//! report.md and the self-contained report.html.
+
+use super::figures::{schaevitz_oscillator, schaevitz_rows, FigureSpec};
+use super::TrialResult;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+const B64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/// Standard base64 (RFC 4648, with padding).
+pub fn base64_encode(bytes: &[u8]) -> String {
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(B64[((n >> (18 - 6 * i)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+const PROVENANCE: &str = "All data in this report are SIMULATED: no recording of the real rig was used. Each trial was produced by the rig's digital twin (`magic::rig::simulate`): the arm's uneven rotation, the table drive, the incidental pitch, roll and yaw of the bracket, each sensor's dynamics, calibration and noise, the data system's 6-pole 1.0 Hz Butterworth filter run at 300 Hz, sampling at 3 Hz and 16-bit quantisation, with a fixed seed per trial, so the report is reproducible byte for byte. Each trial folder was then fitted by armfit (the memo's FORTRAN arm-speed fit, writing acoeff, bcoeff, freq, align) and analysed by the example script of its sensor (examples/*.rhai, running the memo's macros expt, the sensor macro and accs). The figures plot the frames those scripts leave.";
+
+/// Formats a number for the tables.
+fn num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1000.0 || x.abs() < 0.001 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+/// A trial's key, its conditions and the script's returned values.
+type SummaryRow = (String, String, Vec<(String, f64)>);
+
+struct Tables {
+    /// (trial, conditions, [(name, value)])
+    summaries: Vec<SummaryRow>,
+    schaevitz_header: Vec<&'static str>,
+    schaevitz: Vec<Vec<String>>,
+}
+
+fn tables(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Tables, String> {
+    let mut summaries = Vec::new();
+    for def in super::trials() {
+        if let Some(t) = trials.get(def.key) {
+            summaries.push((
+                def.key.to_string(),
+                format!(
+                    "{} {}, arm {:.4} Hz, table {:.3} Hz, examples/{}.rhai",
+                    def.sensor, def.table, def.arm_hz, def.table_hz, def.script
+                ),
+                t.summary.clone(),
+            ));
+        }
+    }
+    let rows = schaevitz_rows(trials)?;
+    let schaevitz = rows
+        .iter()
+        .map(|r| {
+            vec![
+                format!("{:.2}", r.f_hz),
+                format!("{:.3}", r.eq12_gain),
+                format!("{:.3}", r.measured_gain),
+                r.regress_slope.map_or("–".into(), |s| format!("{s:.3}")),
+                format!("{:.2}", r.memo_gain),
+                format!("{:.3}", r.eq13_delay_s),
+                format!("{:.3}", r.measured_delay_s),
+                format!("{:.2}", r.memo_delay_s),
+            ]
+        })
+        .collect();
+    Ok(Tables {
+        summaries,
+        schaevitz_header: vec![
+            "table Hz",
+            "gain Eq. 12",
+            "gain, sine fit 51/40",
+            "regress slope 51 on 40",
+            "gain, memo",
+            "delay Eq. 13 (s)",
+            "delay, sine fit (s)",
+            "delay, memo (s)",
+        ],
+        schaevitz,
+    })
+}
+
+fn osc_note() -> String {
+    let o = schaevitz_oscillator();
+    format!(
+        "Eqs. 12 and 13 for the simulated Schaevitz inclinometer: natural frequency {:.3} rad/s (0.5 Hz), decay rate {} 1/s. The measured gain and delay come from least-squares sine fits at the table frequency to the measured reading (frame 51) and the expected reading (frame 40) over the whole record; the regression slope is the example script's `gain_vs_expected` (it mixes in the arm-frequency part of the signal).",
+        o.natural_rad_s, o.decay_per_s
+    )
+}
+
+/// Writes both reports; returns their paths.
+pub fn write(
+    out: &Path,
+    specs: &[FigureSpec],
+    images: &[Vec<u8>],
+    trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<(PathBuf, PathBuf), String> {
+    let t = tables(trials)?;
+
+    // Markdown.
+    let mut md = String::from("# DREP TM 90-14 figures, reproduced from simulated trials\n\n");
+    md.push_str(PROVENANCE);
+    md.push_str("\n\nGenerated by `magic paper`.\n\n## Figures\n\n");
+    for s in specs {
+        md.push_str(&format!(
+            "### Figure {n}\n\n![Figure {n}](fig{n:02}.png)\n\n{}\n\n",
+            s.figure.caption,
+            n = s.number
+        ));
+    }
+    md.push_str("## Summary numbers returned by the example scripts\n\n| trial | conditions | returned values |\n|---|---|---|\n");
+    for (key, cond, values) in &t.summaries {
+        let vals: Vec<String> = values
+            .iter()
+            .map(|(k, v)| format!("{k} = {}", num(*v)))
+            .collect();
+        md.push_str(&format!("| {key} | {cond} | {} |\n", vals.join("<br>")));
+    }
+    md.push_str("\n## Schaevitz inclinometer: gain and delay (Eqs. 12 and 13)\n\n");
+    md.push_str(&osc_note());
+    md.push_str("\n\n| ");
+    md.push_str(&t.schaevitz_header.join(" | "));
+    md.push_str(" |\n|");
+    md.push_str(&"---|".repeat(t.schaevitz_header.len()));
+    md.push('\n');
+    for row in &t.schaevitz {
+        md.push_str(&format!("| {} |\n", row.join(" | ")));
+    }
+    let md_path = out.join("report.md");
+    crate::io::atomic::write(&md_path, md.as_bytes())
+        .map_err(|e| format!("paper: writing report.md: {e}"))?;
+
+    // HTML.
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>DREP TM 90-14 figures, reproduced from simulated trials</title>\n<style>body{font-family:sans-serif;max-width:1040px;margin:2em auto;line-height:1.4}img{max-width:100%;border:1px solid #ccc}table{border-collapse:collapse}td,th{border:1px solid #999;padding:3px 6px;vertical-align:top}figure{margin:2em 0}</style>\n</head><body>\n<h1>DREP TM 90-14 figures, reproduced from simulated trials</h1>\n",
+    );
+    html.push_str(&format!(
+        "<p><strong>{}</strong></p>\n",
+        html_escape(PROVENANCE)
+    ));
+    html.push_str("<h2>Figures</h2>\n");
+    for (s, png) in specs.iter().zip(images) {
+        html.push_str(&format!(
+            "<figure id=\"fig{n:02}\"><!-- fig{n:02}.png --><img alt=\"Figure {n} (fig{n:02}.png)\" src=\"data:image/png;base64,{}\"><figcaption><b>Figure {n}.</b> {}</figcaption></figure>\n",
+            base64_encode(png),
+            html_escape(&s.figure.caption),
+            n = s.number
+        ));
+    }
+    html.push_str("<h2>Summary numbers returned by the example scripts</h2>\n<table><tr><th>trial</th><th>conditions</th><th>returned values</th></tr>\n");
+    for (key, cond, values) in &t.summaries {
+        let vals: Vec<String> = values
+            .iter()
+            .map(|(k, v)| format!("{} = {}", html_escape(k), num(*v)))
+            .collect();
+        html.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            html_escape(key),
+            html_escape(cond),
+            vals.join("<br>")
+        ));
+    }
+    html.push_str("</table>\n<h2>Schaevitz inclinometer: gain and delay (Eqs. 12 and 13)</h2>\n");
+    html.push_str(&format!("<p>{}</p>\n<table><tr>", html_escape(&osc_note())));
+    for h in &t.schaevitz_header {
+        html.push_str(&format!("<th>{}</th>", html_escape(h)));
+    }
+    html.push_str("</tr>\n");
+    for row in &t.schaevitz {
+        html.push_str("<tr>");
+        for c in row {
+            html.push_str(&format!("<td>{}</td>", html_escape(c)));
+        }
+        html.push_str("</tr>\n");
+    }
+    html.push_str("</table>\n</body></html>\n");
+    let html_path = out.join("report.html");
+    crate::io::atomic::write(&html_path, html.as_bytes())
+        .map_err(|e| format!("paper: writing report.html: {e}"))?;
+    Ok((md_path, html_path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::base64_encode;
+
+    #[test]
+    fn base64_matches_rfc4648_vectors() {
+        for (input, want) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64_encode(input.as_bytes()), want);
+        }
+    }
+}
