@@ -249,7 +249,7 @@ pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<Fig
 
     // Figure 5: spectrum of the table-angle channel.
     let s = spectrum_of(gh, 2)?;
-    let (f, p) = psd_series(&s, 1.5);
+    let (f, p) = psd_series(&s, 1.0);
     out.push(FigureSpec {
         number: 5,
         trials: vec![gh.def.key],
@@ -293,8 +293,8 @@ pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<Fig
     // Figure 10: spectrum of lateral acceleration.
     let sm = spectrum_of(gh, 54)?;
     let sc = spectrum_of(gh, 26)?;
-    let (fm, pm) = psd_series(&sm, 1.5);
-    let (fc, pc) = psd_series(&sc, 1.5);
+    let (fm, pm) = psd_series(&sm, 1.0);
+    let (fc, pc) = psd_series(&sc, 1.0);
     out.push(FigureSpec {
         number: 10,
         trials: vec![gh.def.key],
@@ -409,8 +409,8 @@ pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<Fig
                 .scaled_below(0.132, 1000.0)
                 .map_err(|e| format!("paper: Figure 20: {e}"))?;
             let sa = spectrum_of(t, 27)?;
-            let (fr, pr) = psd_series(&sr, 1.5);
-            let (fa, pa) = psd_series(&sa, 1.5);
+            let (fr, pr) = psd_series(&sr, 1.0);
+            let (fa, pa) = psd_series(&sa, 1.0);
             out.push(FigureSpec {
                 number: 20,
                 trials: vec![t.def.key],
@@ -423,7 +423,7 @@ pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<Fig
                     .with_series(Series::line("measured rate (51), ×1000 below 0.132 Hz", fr, pr))
                     .with_series(Series::dashed("fore-aft acceleration (27)", fa, pa).on_right())
                     .caption(format!(
-                        "Power spectra of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo so that any response at the arm frequency, {:.3} Hz, would show) and of the fore-aft acceleration (dashed, right scale). The rate shows the table drive at {:.3} Hz and no peak at the arm frequency: acceleration rejection. {}",
+                        "Power spectra of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo so that any response at the arm frequency, {:.3} Hz, would show) and of the fore-aft acceleration (dashed, right scale). The rate's main peak is the table drive at {:.3} Hz; compare its level near the arm frequency (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
                         t.def.arm_hz,
                         t.def.table_hz,
                         conditions(t)
@@ -472,7 +472,7 @@ pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<Fig
         spec.figure
             .push_series(Series::dashed("true fore-aft (frame 34)", x, y).with_color(GREY));
         spec.figure.caption.push_str(&format!(
-            " Dashed: the true (level-frame) fore-aft acceleration, frame 34, peak {amp:.2} m/s² (memo: 0.7 and 0.4 m/s²)."
+            " Dashed: the true (level-frame) fore-aft acceleration, frame 34, peak {amp:.2} m/s² (memo: 0.7 and 0.4 m/s² for Figs. 29 and 30)."
         ));
         out.push(spec);
     }
