@@ -28,6 +28,9 @@ point(1, num);
 readi2(1, "roti.mg2");
 multc(1, -360.0 / limit, 1);
 addc(1, 360, 1);
+// Mend samples caught in the encoder's 360-to-0 fly-back (the memo's
+// FORTRAN step did this before the macros ran; the .mg2 file is untouched).
+flyback(1, 1);
 // The arm channel bypasses the 1 Hz filter; delay it two samples (2/3 s)
 // to line it up with the filtered channels. Set `arm_delay` (in samples,
 // e.g. from armfit's `align` file) for the finer, fractional alignment.

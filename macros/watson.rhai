@@ -18,6 +18,9 @@ multc(2, 0.021577, 2);  // 1/46.346 degree per count
 readi2(1, "roti.mg2");
 multc(1, -360.0 / 4092, 1);
 addc(1, 360, 1);
+// Mend samples caught in the encoder's 360-to-0 fly-back (the memo's
+// FORTRAN step did this before the macros ran; the .mg2 file is untouched).
+flyback(1, 1);
 // The arm channel bypasses the 1 Hz filter; delay it two samples (2/3 s).
 // Set `arm_delay` (samples) for the finer, fractional alignment.
 if is_def_var("arm_delay") {

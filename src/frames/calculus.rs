@@ -150,6 +150,54 @@ impl Workspace {
         self.store("unwrapfr", dest, &result, "the input was not finite")
     }
 
+    /// `flyback S D`: mends the arm-angle samples caught in the encoder's
+    /// fly-back (360 → 0 in about 20 ms): on the unwrapped angle, a sample more
+    /// than 20° from the line through its neighbours is replaced by that line,
+    /// then the angle is wrapped back into 0..360 degrees. A good sample lies
+    /// within a hundredth of a degree of the line (the arm turns at most 22°
+    /// a sample), so only garbage is touched. Returns how many were mended.
+    pub fn flyback(&mut self, src: i64, dest: i64) -> FrameResult<usize> {
+        const TOLERANCE_DEG: f64 = 20.0;
+        let s = self.values("flyback", src)?;
+        if s.len() < 3 {
+            return Err(FrameError::Invalid {
+                command: "flyback",
+                message: format!(
+                    "the point range {} holds {} points; mending needs three",
+                    self.range,
+                    s.len()
+                ),
+            });
+        }
+        // Work on wrapped angles with wrapped differences: unwrapping first
+        // would let one garbage sample shift every later one by a turn.
+        let wrap = |d: f64| d - 360.0 * (d / 360.0).round();
+        let mut u = s.to_vec();
+        let last = u.len() - 1;
+        let line = |u: &[f64], i: usize| match i {
+            0 => u[1] - wrap(u[2] - u[1]),
+            i if i == last => u[last - 1] + wrap(u[last - 1] - u[last - 2]),
+            i => u[i - 1] + 0.5 * wrap(u[i + 1] - u[i - 1]),
+        };
+        // A garbage sample also pulls its neighbours' lines, by half as much:
+        // mend the worst first, then look again.
+        let mut mended = 0;
+        while mended < u.len() {
+            let (worst, deviation) = (0..=last)
+                .map(|i| (i, wrap(u[i] - line(&u, i)).abs()))
+                .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+            if deviation <= TOLERANCE_DEG {
+                break;
+            }
+            u[worst] = line(&u, worst);
+            mended += 1;
+        }
+        let result: Vec<f64> = u.iter().map(|v| v.rem_euclid(360.0)).collect();
+        let dest = frame_number("flyback", dest)?;
+        self.store("flyback", dest, &result, "the input was not finite")?;
+        Ok(mended)
+    }
+
     /// Like `source`, returning the frame's index.
     pub(super) fn source_checked(&self, command: &'static str, number: i64) -> FrameResult<usize> {
         self.source(command, number)
@@ -231,6 +279,23 @@ mod tests {
             ws.frame(2).unwrap().values,
             [350.0, 355.0, 362.0, 367.0, 359.0]
         );
+    }
+
+    #[test]
+    fn flyback_mends_only_garbage() {
+        // 14.4° a sample; sample 4 caught mid-fly-back at 200°.
+        let good: Vec<f64> = (0..10)
+            .map(|k| (330.0 + 14.4 * k as f64).rem_euclid(360.0))
+            .collect();
+        let mut bad = good.clone();
+        bad[4] = 200.0;
+        let mut ws = ws(bad);
+        assert_eq!(ws.flyback(1, 2).unwrap(), 1);
+        for (got, want) in ws.frame(2).unwrap().values.iter().zip(&good) {
+            assert!((got - want).abs() < 1e-9, "{got} against {want}");
+        }
+        let mut ws2 = super::tests::ws(good.clone());
+        assert_eq!(ws2.flyback(1, 2).unwrap(), 0);
     }
 
     fn ws_cubic() -> Workspace {

@@ -459,6 +459,24 @@ pub static COMMANDS: &[Command] = &[
         register: |engine, shared| frame_frame_scalar(engine, shared),
     },
     Command {
+        name: "flyback",
+        signature: "flyback(S, D) -> mended",
+        group: Group::Calculus,
+        summary: "mend arm-angle samples (deg) caught in the encoder's 360-to-0 fly-back",
+        rules: "A sample more than 20° from the line through its neighbours (wrap-aware) is \
+                replaced by that line, worst first; good samples lie within 0.01° of it. Returns \
+                how many were mended. The memo's FORTRAN step did this before the macros ran.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("flyback", move |a: Dynamic, d: Dynamic| -> RhaiResult<i64> {
+                let a = args::frame("flyback", "the source frame", &a)?;
+                let d = args::frame("flyback", "the destination frame", &d)?;
+                let n = s.ws.borrow_mut().flyback(a, d).map_err(frame_err)?;
+                Ok(n as i64)
+            });
+        },
+    },
+    Command {
         name: "derivx",
         signature: "derivx(S, D)",
         group: Group::Calculus,
