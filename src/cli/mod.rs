@@ -120,6 +120,10 @@ fn help(args: HelpArgs) -> Result<(), String> {
                 let pad = width - c.signature.chars().count();
                 println!("  {}{}  {}", c.signature, " ".repeat(pad), c.summary);
             }
+            println!("\n{}:", catalog::Group::Figures.title());
+            for (signature, summary) in crate::script::plotting::PLOT_COMMANDS {
+                println!("  {signature}\n      {summary}");
+            }
             println!(
                 "\nMacros are listed by `magic macros`; `magic help COMMAND` shows the full rules."
             );

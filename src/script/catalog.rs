@@ -645,6 +645,16 @@ pub fn markdown() -> String {
             c.rules
         ));
     }
+    out.push_str(&format!("## {}\n\n", Group::Figures.title()));
+    out.push_str(
+        "Registered by `src/script/plotting.rs`; files are written in the output folder.\n\n",
+    );
+    for (signature, summary) in super::plotting::PLOT_COMMANDS {
+        out.push_str(&format!(
+            "### `{signature}`\n\n{}.\n\n",
+            capitalise(summary)
+        ));
+    }
     out
 }
 
