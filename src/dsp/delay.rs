@@ -80,7 +80,7 @@ fn linear(y0: f64, y1: f64, u: f64) -> f64 {
 }
 
 /// Cubic through samples j−1, j, j+1, j+2 with j = floor(at), 1 ≤ at ≤ n−2.
-fn cubic_lagrange(signal: &[f64], at: f64) -> f64 {
+pub fn cubic_lagrange(signal: &[f64], at: f64) -> f64 {
     let j = (at.floor() as usize).min(signal.len() - 3);
     let u = at - j as f64;
     let (ym, y0, y1, y2) = (signal[j - 1], signal[j], signal[j + 1], signal[j + 2]);

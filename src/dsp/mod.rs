@@ -8,6 +8,7 @@
 
 pub mod butterworth;
 pub mod delay;
+pub mod flyback;
 pub mod oscillator;
 pub mod sine_fit;
 pub mod spectrum;
@@ -19,4 +20,11 @@ pub enum DspError {
     Design(String),
     #[error("invalid argument: {0}")]
     Argument(String),
+}
+
+/// The median (the upper one for an even count); `values` must not be empty.
+pub(crate) fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(|a, b| a.total_cmp(b));
+    sorted[sorted.len() / 2]
 }

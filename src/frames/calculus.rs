@@ -106,17 +106,7 @@ impl Workspace {
                 }
                 let t = 1.0 - frac; // position of x past sample a, in [0, 1)
                 if a >= 1 && b + 1 < len {
-                    let (p0, p1, p2, p3) = (
-                        s[(a - 1) as usize],
-                        s[a as usize],
-                        s[b as usize],
-                        s[(b + 1) as usize],
-                    );
-                    // Lagrange cubic through points at −1, 0, 1, 2.
-                    -t * (t - 1.0) * (t - 2.0) / 6.0 * p0
-                        + (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0 * p1
-                        - (t + 1.0) * t * (t - 2.0) / 2.0 * p2
-                        + (t + 1.0) * t * (t - 1.0) / 6.0 * p3
+                    crate::dsp::delay::cubic_lagrange(s, a as f64 + t)
                 } else {
                     s[a as usize] * (1.0 - t) + s[b as usize] * t
                 }
@@ -150,51 +140,26 @@ impl Workspace {
         self.store("unwrapfr", dest, &result, "the input was not finite")
     }
 
-    /// `flyback S D`: mends the arm-angle samples caught in the encoder's
-    /// fly-back (360 → 0 in about 20 ms): on the unwrapped angle, a sample more
-    /// than 20° from the line through its neighbours is replaced by that line,
-    /// then the angle is wrapped back into 0..360 degrees. A good sample lies
-    /// within a hundredth of a degree of the line (the arm turns at most 22°
-    /// a sample), so only garbage is touched. Returns how many were mended.
+    /// `flyback S D`: mends the arm-angle samples (degrees) caught in the
+    /// encoder's fly-back, with the same repair armfit uses
+    /// ([`crate::dsp::flyback::repair_flybacks`]): the sample furthest from its
+    /// neighbours' prediction is replaced while its misfit exceeds 2° plus ten
+    /// times the median misfit. Returns how many were mended.
     pub fn flyback(&mut self, src: i64, dest: i64) -> FrameResult<usize> {
-        const TOLERANCE_DEG: f64 = 20.0;
-        let s = self.values("flyback", src)?;
-        if s.len() < 3 {
+        let mut angle_deg = self.values("flyback", src)?.to_vec();
+        if angle_deg.len() < 3 {
             return Err(FrameError::Invalid {
                 command: "flyback",
                 message: format!(
                     "the point range {} holds {} points; mending needs three",
                     self.range,
-                    s.len()
+                    angle_deg.len()
                 ),
             });
         }
-        // Work on wrapped angles with wrapped differences: unwrapping first
-        // would let one garbage sample shift every later one by a turn.
-        let wrap = |d: f64| d - 360.0 * (d / 360.0).round();
-        let mut u = s.to_vec();
-        let last = u.len() - 1;
-        let line = |u: &[f64], i: usize| match i {
-            0 => u[1] - wrap(u[2] - u[1]),
-            i if i == last => u[last - 1] + wrap(u[last - 1] - u[last - 2]),
-            i => u[i - 1] + 0.5 * wrap(u[i + 1] - u[i - 1]),
-        };
-        // A garbage sample also pulls its neighbours' lines, by half as much:
-        // mend the worst first, then look again.
-        let mut mended = 0;
-        while mended < u.len() {
-            let (worst, deviation) = (0..=last)
-                .map(|i| (i, wrap(u[i] - line(&u, i)).abs()))
-                .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
-            if deviation <= TOLERANCE_DEG {
-                break;
-            }
-            u[worst] = line(&u, worst);
-            mended += 1;
-        }
-        let result: Vec<f64> = u.iter().map(|v| v.rem_euclid(360.0)).collect();
+        let mended = crate::dsp::flyback::repair_flybacks(&mut angle_deg).len();
         let dest = frame_number("flyback", dest)?;
-        self.store("flyback", dest, &result, "the input was not finite")?;
+        self.store("flyback", dest, &angle_deg, "the input was not finite")?;
         Ok(mended)
     }
 

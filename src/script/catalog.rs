@@ -463,9 +463,10 @@ pub static COMMANDS: &[Command] = &[
         signature: "flyback(S, D) -> mended",
         group: Group::Calculus,
         summary: "mend arm-angle samples (deg) caught in the encoder's 360-to-0 fly-back",
-        rules: "A sample more than 20° from the line through its neighbours (wrap-aware) is \
-                replaced by that line, worst first; good samples lie within 0.01° of it. Returns \
-                how many were mended. The memo's FORTRAN step did this before the macros ran.",
+        rules: "The repair armfit uses: while the sample furthest from its neighbours' prediction \
+                (wrap-aware) misses it by more than 2° plus ten times the median misfit, it is \
+                replaced by the prediction. Returns how many were mended. The memo's FORTRAN \
+                step did this before the macros ran.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn("flyback", move |a: Dynamic, d: Dynamic| -> RhaiResult<i64> {
