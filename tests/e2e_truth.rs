@@ -193,32 +193,6 @@ impl Case {
             At::Table => filter_delay(self.table_hz()),
         }
     }
-    /// Indices (into the final range) of points whose arm angle was read
-    /// from a fly-back sample: the sensor macros do not repair them (as in
-    /// the memo), so frames that use θ spike there. The shift (2 or 1.85
-    /// samples) and the 4-point interpolation spread a sample over i - j in
-    /// [-1, 5].
-    fn mask(&self, run: &Run) -> Vec<bool> {
-        (run.first..=run.last)
-            .map(|p| {
-                let i = (p - 1) as i64;
-                !self
-                    .record
-                    .flyback
-                    .indices
-                    .iter()
-                    .any(|&j| (i - 2 - j as i64).abs() <= 3)
-            })
-            .collect()
-    }
-}
-
-fn masked(v: &[f64], mask: &[bool]) -> Vec<f64> {
-    v.iter()
-        .zip(mask)
-        .filter(|(_, &m)| m)
-        .map(|(x, _)| *x)
-        .collect()
 }
 
 fn remove_mean(v: &[f64]) -> Vec<f64> {
@@ -231,10 +205,9 @@ fn remove_mean(v: &[f64]) -> Vec<f64> {
 /// not worse.
 fn check_a(c: &Case, frame: usize, col: fn(&TruthRow) -> f64, at: At, what: &str) -> (f64, f64) {
     let pct = |run: &Run| {
-        let mask = c.mask(run);
-        let t = masked(&c.delayed_truth(run, col, c.delay(at)), &mask);
-        let f = masked(run.f(frame), &mask);
-        let (e, a) = error(&f, &t);
+        let t = c.delayed_truth(run, col, c.delay(at));
+        let f = run.f(frame);
+        let (e, a) = error(f, &t);
         (100.0 * e / a, a)
     };
     let (better, amp) = pct(&c.better);
@@ -261,22 +234,20 @@ fn assert_a(c: &Case, frame: usize, col: fn(&TruthRow) -> f64, at: At, what: &st
 }
 
 impl Case {
-    /// Slope of frame y on frame x over the better run's unmasked points.
+    /// Slope of frame y on frame x over the better run's points.
     fn better_regress(&self, x: usize, y: usize) -> f64 {
         let run = &self.better;
-        let mask = self.mask(run);
-        let fx = remove_mean(&masked(run.f(x), &mask));
-        let fy = remove_mean(&masked(run.f(y), &mask));
+        let fx = remove_mean(run.f(x));
+        let fy = remove_mean(run.f(y));
         fx.iter().zip(&fy).map(|(a, b)| a * b).sum::<f64>() / fx.iter().map(|a| a * a).sum::<f64>()
     }
 }
 
-/// RMS of (frame x - frame y), means removed, over the unmasked points of the better run.
+/// RMS of (frame x - frame y), means removed, over the better run's points.
 fn frame_diff(c: &Case, x: usize, y: usize) -> (f64, f64) {
     let run = &c.better;
-    let mask = c.mask(run);
-    let fx = remove_mean(&masked(run.f(x), &mask));
-    let fy = remove_mean(&masked(run.f(y), &mask));
+    let fx = remove_mean(run.f(x));
+    let fy = remove_mean(run.f(y));
     let d: Vec<f64> = fx.iter().zip(&fy).map(|(a, b)| a - b).collect();
     (rms(&d), amplitude(&fy))
 }
@@ -295,10 +266,9 @@ fn check_c(
     what: &str,
 ) -> (f64, f64) {
     let run = &c.better;
-    let mask = c.mask(run);
-    let t = masked(&c.delayed_truth(run, col, c.delay(at)), &mask);
-    let (port, amp) = error(&masked(run.f(frame), &mask), &t);
-    let (list, _) = error(&masked(listing, &mask), &t);
+    let t = c.delayed_truth(run, col, c.delay(at));
+    let (port, amp) = error(run.f(frame), &t);
+    let (list, _) = error(listing, &t);
     eprintln!(
         "{} (c) frame {frame} vs {what} (amplitude {amp:.4}): port rms {port:.5}, listing rms {list:.5}",
         c.label
@@ -431,7 +401,7 @@ fn watson_scale(c: &Case) {
     let expected = c.record.sensor["true_deg_s_per_v"] / c.record.sensor["nominal_deg_s_per_v"];
     let reg = c.better_regress(51, 9);
     eprintln!(
-        "{} (b) scale_correction {slope:.5} (3.18/3 = {expected:.5}, {:+.3} %); masked regress {reg:.5}",
+        "{} (b) scale_correction {slope:.5} (3.18/3 = {expected:.5}, {:+.3} %); regress {reg:.5}",
         c.label,
         100.0 * (slope / expected - 1.0)
     );
@@ -561,8 +531,8 @@ fn schinc_vert() {
 }
 
 /// 51 against its expected frame: the LSMP-2 reads 2.55/2.50 = 1.02 × the
-/// specific force (its 131 Hz resonance adds < 1e-5). The masked regression
-/// (fly-back points out) has the gain to ±0.003 (noise 0.005 m/s² against a
+/// specific force (its 131 Hz resonance adds < 1e-5). The regression
+/// has the gain to ±0.003 (noise 0.005 m/s² against a
 /// ≥ 0.4 m/s² signal over ~2000 points, plus the frame's 0.2 % error); after
 /// the gain, the rest is the A/D noise and the frame's own error.
 fn schacc_gain(c: &Case, expected_frame: usize) {
@@ -571,13 +541,12 @@ fn schacc_gain(c: &Case, expected_frame: usize) {
     let gain = c.better_regress(expected_frame, 51);
     let (d, a) = frame_diff(c, 51, expected_frame);
     let run = &c.better;
-    let mask = c.mask(run);
-    let fx = remove_mean(&masked(run.f(expected_frame), &mask));
-    let fy = remove_mean(&masked(run.f(51), &mask));
+    let fx = remove_mean(run.f(expected_frame));
+    let fy = remove_mean(run.f(51));
     let rest: Vec<f64> = fx.iter().zip(&fy).map(|(x, y)| y - gain * x).collect();
     let rest = rms(&rest);
     eprintln!(
-        "{} (b) 51 vs {expected_frame}: rms {d:.5} (amp {a:.4}, noise {:.5}); gain {gain:.5} masked, {example:.5} example (all points), true {truth_gain:.5}; rms after gain {rest:.5}",
+        "{} (b) 51 vs {expected_frame}: rms {d:.5} (amp {a:.4}, noise {:.5}); gain {gain:.5}, {example:.5} from the example, true {truth_gain:.5}; rms after gain {rest:.5}",
         c.label,
         noise(c, "faac.mg2")
     );
