@@ -12,19 +12,9 @@ impl Workspace {
     /// only the range: its ends are the range's ends. Ranges of fewer than
     /// five points fall back to second-order differences.
     pub fn derivx(&mut self, src: i64, dest: i64) -> FrameResult<()> {
-        let n_src = self.source_checked("derivx", src)?;
+        self.require_points("derivx", 3, "a derivative")?;
         let dest = frame_number("derivx", dest)?;
-        let s = &self.frames[n_src].as_ref().expect("checked").values[self.range.indices()];
-        if s.len() < 3 {
-            return Err(FrameError::Invalid {
-                command: "derivx",
-                message: format!(
-                    "the point range {} holds {} points; a derivative needs three",
-                    self.range,
-                    s.len()
-                ),
-            });
-        }
+        let s = self.values("derivx", src)?;
         let last = s.len() - 1;
         let short = s.len() < 5;
         let result: Vec<f64> = (0..s.len())
@@ -78,9 +68,8 @@ impl Workspace {
     /// the value D had (for `shift 1 2 1`, the first two points stay as read).
     pub fn shift(&mut self, src: i64, n: f64, dest: i64) -> FrameResult<()> {
         finite("shift", "the number of points", n)?;
-        let n_src = self.source_checked("shift", src)?;
         let dest = frame_number("shift", dest)?;
-        let s = &self.frames[n_src].as_ref().expect("checked").values[self.range.indices()];
+        let s = self.values("shift", src)?;
         let old = self.frames[dest].as_ref().map(|f| &f.values);
         let first = self.range.first - 1;
         let len = s.len() as isize;
@@ -146,26 +135,27 @@ impl Workspace {
     /// neighbours' prediction is replaced while its misfit exceeds 2° plus ten
     /// times the median misfit. Returns how many were mended.
     pub fn flyback(&mut self, src: i64, dest: i64) -> FrameResult<usize> {
+        self.require_points("flyback", 3, "mending")?;
         let mut angle_deg = self.values("flyback", src)?.to_vec();
-        if angle_deg.len() < 3 {
-            return Err(FrameError::Invalid {
-                command: "flyback",
-                message: format!(
-                    "the point range {} holds {} points; mending needs three",
-                    self.range,
-                    angle_deg.len()
-                ),
-            });
-        }
         let mended = crate::dsp::flyback::repair_flybacks(&mut angle_deg).len();
         let dest = frame_number("flyback", dest)?;
         self.store("flyback", dest, &angle_deg, "the input was not finite")?;
         Ok(mended)
     }
 
-    /// Like `source`, returning the frame's index.
-    pub(super) fn source_checked(&self, command: &'static str, number: i64) -> FrameResult<usize> {
-        self.source(command, number)
+    /// Refuses a point range too short for a stencil.
+    fn require_points(&self, command: &'static str, needed: usize, what: &str) -> FrameResult<()> {
+        if self.range.len() < needed {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "the point range {} holds {} points; {what} needs {needed}",
+                    self.range,
+                    self.range.len()
+                ),
+            });
+        }
+        Ok(())
     }
 }
 

@@ -1,7 +1,7 @@
 //! ASCII number files (`limfr`, `acoeff`, `bcoeff`, `freq`): numbers separated
 //! by white space, commas or newlines, as MAGIC's `read` accepted.
 
-use super::{atomic, IoError};
+use super::{atomic, non_empty, parse_number, IoError};
 use std::path::Path;
 
 /// Reads every number in an ASCII file; refuses text and non-finite values.
@@ -13,27 +13,10 @@ pub fn read_numbers(path: &Path) -> Result<Vec<f64>, IoError> {
             .split(|c: char| c.is_whitespace() || c == ',')
             .filter(|w| !w.is_empty())
         {
-            let value: f64 = word.parse().map_err(|_| IoError::NotANumber {
-                path: path.to_path_buf(),
-                line: index + 1,
-                text: word.to_string(),
-            })?;
-            if !value.is_finite() {
-                return Err(IoError::NotFinite {
-                    path: path.to_path_buf(),
-                    line: index + 1,
-                    value,
-                });
-            }
-            values.push(value);
+            values.push(parse_number(path, index + 1, word)?);
         }
     }
-    if values.is_empty() {
-        return Err(IoError::Empty {
-            path: path.to_path_buf(),
-        });
-    }
-    Ok(values)
+    non_empty(path, values)
 }
 
 /// Writes numbers one per line, with full precision, by atomic rename.

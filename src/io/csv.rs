@@ -1,6 +1,6 @@
 //! CSV files for modern loggers and for dumps: one header row, numbers only.
 
-use super::{atomic, IoError};
+use super::{atomic, non_empty, parse_number, IoError};
 use std::path::Path;
 
 /// Which column to read: by header name, or by 1-based number.
@@ -72,26 +72,9 @@ pub fn read_column(path: &Path, column: &CsvColumn) -> Result<Vec<f64>, IoError>
         let cell = record
             .get(index)
             .ok_or_else(|| csv_error(path, format!("line {line} has no column {column}")))?;
-        let value: f64 = cell.parse().map_err(|_| IoError::NotANumber {
-            path: path.to_path_buf(),
-            line,
-            text: cell.to_string(),
-        })?;
-        if !value.is_finite() {
-            return Err(IoError::NotFinite {
-                path: path.to_path_buf(),
-                line,
-                value,
-            });
-        }
-        values.push(value);
+        values.push(parse_number(path, line, cell)?);
     }
-    if values.is_empty() {
-        return Err(IoError::Empty {
-            path: path.to_path_buf(),
-        });
-    }
-    Ok(values)
+    non_empty(path, values)
 }
 
 /// Writes a table as CSV by atomic rename. Numbers are written in Rust's

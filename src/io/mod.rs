@@ -45,6 +45,33 @@ pub enum IoError {
     Csv { path: PathBuf, message: String },
 }
 
+/// Parses one number of a text file, refusing text, NaN and infinities.
+pub(crate) fn parse_number(path: &Path, line: usize, text: &str) -> Result<f64, IoError> {
+    let value: f64 = text.parse().map_err(|_| IoError::NotANumber {
+        path: path.to_path_buf(),
+        line,
+        text: text.to_string(),
+    })?;
+    if !value.is_finite() {
+        return Err(IoError::NotFinite {
+            path: path.to_path_buf(),
+            line,
+            value,
+        });
+    }
+    Ok(value)
+}
+
+/// Refuses a file that held no values.
+pub(crate) fn non_empty(path: &Path, values: Vec<f64>) -> Result<Vec<f64>, IoError> {
+    if values.is_empty() {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(values)
+}
+
 impl IoError {
     pub(crate) fn read(path: &Path, source: std::io::Error) -> Self {
         IoError::Read {

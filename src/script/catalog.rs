@@ -456,7 +456,7 @@ pub static COMMANDS: &[Command] = &[
         summary: "remove the wraps of an angle (360 to 0) so that it changes smoothly",
         rules: "Each step between neighbouring points larger than half a period is taken as a \
                 wrap and undone. Use before a fractional `shift` of the arm angle.",
-        register: |engine, shared| frame_frame_scalar(engine, shared),
+        register: |engine, shared| register_unwrapfr(engine, shared),
     },
     Command {
         name: "flyback",
@@ -586,7 +586,7 @@ pub static COMMANDS: &[Command] = &[
     },
 ];
 
-fn frame_frame_scalar(engine: &mut Engine, shared: &Rc<Shared>) {
+fn register_unwrapfr(engine: &mut Engine, shared: &Rc<Shared>) {
     let s = shared.clone();
     engine.register_fn(
         "unwrapfr",
