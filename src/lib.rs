@@ -3,6 +3,7 @@
 //! rig's digital twin, the arm-speed fit, and the memo's figures.
 
 pub mod armfit;
+pub mod batch;
 pub mod cli;
 pub mod dsp;
 pub mod frames;

@@ -1,7 +1,9 @@
 //! The command line: parses arguments (clap) and dispatches to the library.
 //! Nothing here computes; every subcommand is a thin call into a module.
 
+mod batch;
 mod paper;
+mod repl;
 mod run;
 mod trial;
 
@@ -20,6 +22,10 @@ pub struct Cli {
 enum Command {
     /// Run a script (and the macros it calls) on one trial folder.
     Run(run::RunArgs),
+    /// Run one script over many trial folders in parallel, with summary.csv.
+    Batch(batch::BatchArgs),
+    /// An interactive prompt: commands, macros and frames kept between lines.
+    Repl(repl::ReplArgs),
     /// Simulate a trial on the rig's digital twin and write its folder.
     Simulate(trial::SimulateArgs),
     /// Fit the arm's speed (the memo's FORTRAN step): writes acoeff, bcoeff, freq.
@@ -56,6 +62,8 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run::run(args),
+        Command::Batch(args) => batch::batch(args),
+        Command::Repl(args) => repl::repl(args),
         Command::Simulate(args) => trial::simulate(args),
         Command::Armfit(args) => trial::armfit(args),
         Command::Paper(args) => paper::paper(args),
@@ -93,17 +101,25 @@ fn list_macros(args: MacroArgs) -> Result<(), String> {
 }
 
 fn help(args: HelpArgs) -> Result<(), String> {
-    use crate::script::catalog;
     if args.markdown {
-        print!("{}", catalog::markdown());
+        print!("{}", crate::script::catalog::markdown());
         return Ok(());
     }
-    match args.command {
+    print!("{}", help_text(args.command.as_deref())?);
+    Ok(())
+}
+
+/// `magic help [COMMAND]` and the REPL's `:help [COMMAND]`.
+pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
+    use crate::script::catalog;
+    use std::fmt::Write;
+    let mut out = String::new();
+    match command {
         Some(name) => {
-            let c = catalog::find(&name).ok_or_else(|| {
+            let c = catalog::find(name).ok_or_else(|| {
                 format!("error: no command named `{name}`; `magic help` lists them")
             })?;
-            println!("{}\n\n  {}\n\n  {}", c.signature, c.summary, c.rules);
+            let _ = writeln!(out, "{}\n\n  {}\n\n  {}", c.signature, c.summary, c.rules);
         }
         None => {
             let width = catalog::COMMANDS
@@ -115,19 +131,20 @@ fn help(args: HelpArgs) -> Result<(), String> {
             for c in catalog::COMMANDS {
                 if group != Some(c.group) {
                     group = Some(c.group);
-                    println!("\n{}:", c.group.title());
+                    let _ = writeln!(out, "\n{}:", c.group.title());
                 }
                 let pad = width - c.signature.chars().count();
-                println!("  {}{}  {}", c.signature, " ".repeat(pad), c.summary);
+                let _ = writeln!(out, "  {}{}  {}", c.signature, " ".repeat(pad), c.summary);
             }
-            println!("\n{}:", catalog::Group::Figures.title());
+            let _ = writeln!(out, "\n{}:", catalog::Group::Figures.title());
             for (signature, summary) in crate::script::plotting::PLOT_COMMANDS {
-                println!("  {signature}\n      {summary}");
+                let _ = writeln!(out, "  {signature}\n      {summary}");
             }
-            println!(
+            let _ = writeln!(
+                out,
                 "\nMacros are listed by `magic macros`; `magic help COMMAND` shows the full rules."
             );
         }
     }
-    Ok(())
+    Ok(out)
 }

@@ -95,7 +95,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
     let mut session = Session::new(options).map_err(|e| e.to_string())?;
     for assignment in &args.set {
-        let (name, value) = parse_assignment(assignment)?;
+        let (name, value) = crate::script::parse_assignment(assignment)?;
         session.set_var(name, value);
     }
     let value = session.run_file(&args.script).map_err(|e| e.to_string())?;
@@ -127,34 +127,6 @@ fn print_value(value: &Dynamic) {
     } else {
         println!("{value}");
     }
-}
-
-/// `NAME=VALUE`: VALUE as an integer, a float, else a string.
-pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| format!("error: --set expects NAME=VALUE, found '{text}'"))?;
-    let name = name.trim();
-    if name.is_empty()
-        || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-        || name.starts_with(|c: char| c.is_ascii_digit())
-    {
-        return Err(format!(
-            "error: --set: '{name}' is not a valid variable name"
-        ));
-    }
-    let value = value.trim();
-    let dynamic = if let Ok(i) = value.parse::<i64>() {
-        Dynamic::from_int(i)
-    } else if let Ok(x) = value.parse::<f64>() {
-        if !x.is_finite() {
-            return Err(format!("error: --set {name}: {x} is not a finite number"));
-        }
-        Dynamic::from_float(x)
-    } else {
-        Dynamic::from(value.to_string())
-    };
-    Ok((name, dynamic))
 }
 
 /// `1-40,51,53-56` into frame numbers.

@@ -205,7 +205,7 @@ pub static COMMANDS: &[Command] = &[
                 move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
                     let f = args::frame("readi2", "the frame", &f)?;
                     let name = args::text("readi2", "the file", &name)?;
-                    let path = s.sandbox.read_path("readi2", &name).or_else(fail)?;
+                    let path = s.sandbox.borrow().read_path("readi2", &name).or_else(fail)?;
                     let n = s.ws.borrow_mut().readi2(f, &path).map_err(frame_err)?;
                     Ok(n as i64)
                 },
@@ -226,7 +226,7 @@ pub static COMMANDS: &[Command] = &[
                 move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
                     let f = args::frame("read", "the frame", &f)?;
                     let name = args::text("read", "the file", &name)?;
-                    let path = s.sandbox.read_path("read", &name).or_else(fail)?;
+                    let path = s.sandbox.borrow().read_path("read", &name).or_else(fail)?;
                     let n = s.ws.borrow_mut().read(f, &path).map_err(frame_err)?;
                     Ok(n as i64)
                 },
@@ -248,7 +248,7 @@ pub static COMMANDS: &[Command] = &[
                     let f = args::frame("readcsv", "the frame", &f)?;
                     let name = args::text("readcsv", "the file", &name)?;
                     let column = csv_column(&column)?;
-                    let path = s.sandbox.read_path("readcsv", &name).or_else(fail)?;
+                    let path = s.sandbox.borrow().read_path("readcsv", &name).or_else(fail)?;
                     let n =
                         s.ws.borrow_mut()
                             .readcsv(f, &path, &column)
@@ -273,7 +273,7 @@ pub static COMMANDS: &[Command] = &[
                 move |f: Dynamic, name: Dynamic| -> RhaiResult<()> {
                     let f = args::frame("writei2", "the frame", &f)?;
                     let name = args::text("writei2", "the file", &name)?;
-                    let path = s.sandbox.write_path("writei2", &name).or_else(fail)?;
+                    let path = s.sandbox.borrow().write_path("writei2", &name).or_else(fail)?;
                     s.ws.borrow().writei2(f, &path).map_err(frame_err)
                 },
             );
@@ -293,7 +293,7 @@ pub static COMMANDS: &[Command] = &[
                 move |name: Dynamic, frames: Dynamic| -> RhaiResult<()> {
                     let name = args::text("writecsv", "the file", &name)?;
                     let frames = frame_list("writecsv", &frames)?;
-                    let path = s.sandbox.write_path("writecsv", &name).or_else(fail)?;
+                    let path = s.sandbox.borrow().write_path("writecsv", &name).or_else(fail)?;
                     s.ws.borrow().writecsv(&path, &frames).map_err(frame_err)
                 },
             );
@@ -572,7 +572,7 @@ pub static COMMANDS: &[Command] = &[
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn("armfit", move || -> RhaiResult<Map> {
-                let dir = s.sandbox.read_path("armfit", ".").or_else(fail)?;
+                let dir = s.sandbox.borrow().read_path("armfit", ".").or_else(fail)?;
                 let report = crate::armfit::fit_folder(&dir).or_else(|e| fail(format!("armfit: {e}")))?;
                 let mut m = Map::new();
                 m.insert("omega0".into(), report.omega0_rad_s.into());

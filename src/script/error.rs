@@ -104,6 +104,7 @@ fn walk(
                 EvalAltResult::ErrorStackOverflow(_) => {
                     "script stopped: calls nested deeper than the call-depth limit (--max-call-depth): unbounded recursion?".into()
                 }
+                EvalAltResult::ErrorFunctionNotFound(signature, _) => unknown_function(signature),
                 EvalAltResult::ErrorDataTooLarge(what, _) => {
                     format!("script stopped: {what} exceeds its size limit (--max-string, --max-array)")
                 }
@@ -119,6 +120,40 @@ fn walk(
             (message, locate(origin, err.position()))
         }
     }
+}
+
+/// Rhai's "Function not found: addc (i64, f64)", in MAGIC's terms: the
+/// command's real signature when the name exists, else the nearest names.
+fn unknown_function(signature: &str) -> String {
+    let (name, types) = signature
+        .split_once(" (")
+        .map_or((signature, ""), |(n, t)| (n, t.trim_end_matches(')')));
+    if let Some(c) = super::catalog::find(name) {
+        return format!(
+            "`{name}` cannot take ({types}); it is {}",
+            c.signature
+        );
+    }
+    let plot_names = super::plotting::PLOT_COMMANDS
+        .iter()
+        .map(|(sig, _)| sig.split('(').next().unwrap_or(sig));
+    let mut near: Vec<(f64, &str)> = super::catalog::COMMANDS
+        .iter()
+        .map(|c| c.name)
+        .chain(plot_names)
+        .map(|n| (strsim::jaro_winkler(name, n), n))
+        .filter(|(score, _)| *score > 0.85)
+        .collect();
+    near.sort_by(|a, b| b.0.total_cmp(&a.0));
+    near.dedup_by(|a, b| a.1 == b.1);
+    let mut message = format!(
+        "no command, macro or function `{name}` taking ({types}); `magic help` lists the commands, `magic macros` the macros"
+    );
+    if !near.is_empty() {
+        let names: Vec<String> = near.iter().take(2).map(|(_, n)| format!("`{n}`")).collect();
+        message.push_str(&format!(" (did you mean {}?)", names.join(" or ")));
+    }
+    message
 }
 
 fn locate(file: &str, pos: Position) -> Option<Location> {

@@ -87,7 +87,7 @@ impl Default for SessionOptions {
 /// State the registered commands share with the session.
 pub struct Shared {
     pub(crate) ws: RefCell<Workspace>,
-    pub(crate) sandbox: Sandbox,
+    pub(crate) sandbox: RefCell<Sandbox>,
     macros: RefCell<HashMap<String, Rc<AST>>>,
     macro_depth: Cell<usize>,
     run_started: Cell<Instant>,
@@ -122,12 +122,12 @@ impl Session {
         ws.set_max_values(options.limits.max_frame_values);
         let shared = Rc::new(Shared {
             ws: RefCell::new(ws),
-            sandbox: Sandbox::new(
+            sandbox: RefCell::new(Sandbox::new(
                 options.data_dir.clone(),
                 options.out_dir.clone(),
                 &macro_dirs,
                 options.allow_any_path,
-            ),
+            )),
             macros: RefCell::new(HashMap::new()),
             macro_depth: Cell::new(0),
             run_started: Cell::new(Instant::now()),
@@ -225,8 +225,16 @@ impl Session {
         &self.macro_defs
     }
 
-    pub fn sandbox(&self) -> &Sandbox {
-        &self.shared.sandbox
+    pub fn sandbox(&self) -> std::cell::Ref<'_, Sandbox> {
+        self.shared.sandbox.borrow()
+    }
+
+    /// Points the session at another trial: reads resolve in `data_dir`,
+    /// writes in `out_dir`; frames and variables are forgotten (`reset`).
+    /// Batch workers use this to keep one engine for many trials.
+    pub fn retarget(&mut self, data_dir: PathBuf, out_dir: PathBuf) {
+        self.shared.sandbox.borrow_mut().retarget(data_dir, out_dir);
+        self.reset();
     }
 
     /// Compiles a script, naming it `label` in errors.
@@ -269,6 +277,34 @@ impl Session {
         let ast = self.compile_file(path)?;
         self.run_ast(&ast)
     }
+}
+
+/// `NAME=VALUE`: VALUE as an integer, a float, else a string.
+pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("error: --set expects NAME=VALUE, found '{text}'"))?;
+    let name = name.trim();
+    if name.is_empty()
+        || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        || name.starts_with(|c: char| c.is_ascii_digit())
+    {
+        return Err(format!(
+            "error: --set: '{name}' is not a valid variable name"
+        ));
+    }
+    let value = value.trim();
+    let dynamic = if let Ok(i) = value.parse::<i64>() {
+        Dynamic::from_int(i)
+    } else if let Ok(x) = value.parse::<f64>() {
+        if !x.is_finite() {
+            return Err(format!("error: --set {name}: {x} is not a finite number"));
+        }
+        Dynamic::from_float(x)
+    } else {
+        Dynamic::from(value.to_string())
+    };
+    Ok((name, dynamic))
 }
 
 fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {

@@ -30,6 +30,13 @@ impl Sandbox {
         }
     }
 
+    /// Moves the data and output folders, keeping the macro folders.
+    pub fn retarget(&mut self, data_dir: PathBuf, out_dir: PathBuf) {
+        self.read_roots[0] = data_dir.clone();
+        self.data_dir = data_dir;
+        self.out_dir = out_dir;
+    }
+
     /// Resolves a path a script reads.
     pub fn read_path(&self, command: &str, name: &str) -> Result<PathBuf, String> {
         let path = self.data_dir.join(name);

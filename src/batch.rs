@@ -1,0 +1,379 @@
+//! One script over many trial folders, in parallel (`magic batch`).
+//!
+//! Rules kept here:
+//! - each worker thread builds one `Session` and compiles the script once,
+//!   then retargets the session at every trial it takes: frames and
+//!   variables are forgotten between trials, the engine and macros are not;
+//! - a trial writes only under `out/<trial name>/`, and the output folder may
+//!   not lie inside a trial folder;
+//! - a failing trial (bad file, script error, even a panic) is recorded with
+//!   its error and the batch goes on;
+//! - `Shard { index, count }` takes every `count`-th folder of the sorted
+//!   list, so a cluster's job array needs no code of ours in between.
+
+use crate::script::{parse_assignment, Session, SessionOptions};
+use rhai::Dynamic;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// `--shard I/N`: this job's share, folders I, I+N, I+2N … (0 ≤ I < N) of
+/// the sorted folder list.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl FromStr for Shard {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let bad = || format!("--shard expects I/N with 0 <= I < N, as 0/4; found '{text}'");
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// What to run, on what, and where the outputs go.
+#[derive(Debug, Clone)]
+pub struct BatchOptions {
+    pub script: PathBuf,
+    pub trials: Vec<PathBuf>,
+    pub out_dir: PathBuf,
+    /// Worker threads; 0 means one per core.
+    pub jobs: usize,
+    pub shard: Option<Shard>,
+    /// `NAME=VALUE` variables set before the script, in every trial.
+    pub vars: Vec<String>,
+    /// Macro folders, path policy and limits; its data and output folders
+    /// are replaced per trial.
+    pub session: SessionOptions,
+}
+
+/// How one trial went.
+#[derive(Debug, Clone)]
+pub struct TrialOutcome {
+    /// The folder's name: its outputs are under `out/<trial>/`.
+    pub trial: String,
+    pub dir: PathBuf,
+    /// `None` when the script ran to the end.
+    pub error: Option<String>,
+    pub seconds: f64,
+    /// The scalar entries of the map the script returned, as text.
+    pub results: Vec<(String, String)>,
+}
+
+impl TrialOutcome {
+    pub fn ok(&self) -> bool {
+        self.error.is_none()
+    }
+}
+
+/// The trial folders this job takes: sorted, then its shard.
+pub fn select_trials(trials: &[PathBuf], shard: Option<Shard>) -> Vec<PathBuf> {
+    let mut sorted = trials.to_vec();
+    sorted.sort();
+    sorted.dedup();
+    match shard {
+        None => sorted,
+        Some(s) => sorted
+            .into_iter()
+            .skip(s.index)
+            .step_by(s.count)
+            .collect(),
+    }
+}
+
+/// The name a trial's outputs go under: its folder's last component.
+fn trial_name(dir: &Path) -> String {
+    let canonical = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    canonical
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| dir.display().to_string())
+}
+
+/// Checks what can be checked once, before any worker starts: the variables
+/// parse, the script compiles, trial names are distinct, and the output
+/// folder is not inside a trial folder.
+fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, String> {
+    for assignment in &options.vars {
+        let _checked = parse_assignment(assignment)?;
+    }
+    let mut session = Session::new(options.session.clone()).map_err(|e| e.to_string())?;
+    session
+        .compile_file(&options.script)
+        .map_err(|e| e.to_string())?;
+
+    std::fs::create_dir_all(&options.out_dir).map_err(|e| {
+        format!(
+            "error: cannot create the output folder '{}': {e}",
+            options.out_dir.display()
+        )
+    })?;
+    let out = std::fs::canonicalize(&options.out_dir).map_err(|e| {
+        format!(
+            "error: cannot resolve the output folder '{}': {e}",
+            options.out_dir.display()
+        )
+    })?;
+    let mut names: Vec<String> = Vec::with_capacity(trials.len());
+    let mut seen = std::collections::HashMap::new();
+    for dir in trials {
+        if let Ok(real) = std::fs::canonicalize(dir) {
+            if out.starts_with(&real) {
+                return Err(format!(
+                    "error: the output folder '{}' lies inside the trial folder '{}'; outputs never go into a data folder",
+                    options.out_dir.display(),
+                    dir.display()
+                ));
+            }
+        }
+        let name = trial_name(dir);
+        if let Some(other) = seen.insert(name.clone(), dir.clone()) {
+            return Err(format!(
+                "error: trial folders '{}' and '{}' share the name '{name}', and their outputs would mix under '{}'",
+                other.display(),
+                dir.display(),
+                options.out_dir.join(&name).display()
+            ));
+        }
+        names.push(name);
+    }
+    Ok(names)
+}
+
+/// Runs the script on every selected trial. `on_done` is called from the
+/// workers as each trial ends (for a progress bar). Returns the outcomes in
+/// the sorted trial order, or an error if nothing could start.
+pub fn run(
+    options: &BatchOptions,
+    on_done: &(dyn Fn(&TrialOutcome) + Sync),
+) -> Result<Vec<TrialOutcome>, String> {
+    let trials = select_trials(&options.trials, options.shard);
+    let names = preflight(options, &trials)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs)
+        .build()
+        .map_err(|e| format!("error: cannot start the worker threads: {e}"))?;
+    let workers = pool.current_num_threads().min(trials.len()).max(1);
+
+    let next = AtomicUsize::new(0);
+    let outcomes: Mutex<Vec<Option<TrialOutcome>>> = Mutex::new(vec![None; trials.len()]);
+    pool.broadcast(|ctx| {
+        if ctx.index() >= workers {
+            return;
+        }
+        let mut worker = Worker::new(options);
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= trials.len() {
+                break;
+            }
+            let outcome = worker.run_trial(options, &names[i], &trials[i]);
+            on_done(&outcome);
+            outcomes.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(outcome);
+        }
+    });
+    let outcomes = outcomes.into_inner().unwrap_or_else(|p| p.into_inner());
+    Ok(outcomes.into_iter().flatten().collect())
+}
+
+/// One worker's engine and compiled script.
+struct Worker {
+    state: Result<(Session, rhai::AST), String>,
+}
+
+impl Worker {
+    fn new(options: &BatchOptions) -> Worker {
+        let state = Session::new(options.session.clone())
+            .map_err(|e| e.to_string())
+            .and_then(|mut session| {
+                let ast = session
+                    .compile_file(&options.script)
+                    .map_err(|e| e.to_string())?;
+                Ok((session, ast))
+            });
+        Worker { state }
+    }
+
+    fn run_trial(&mut self, options: &BatchOptions, name: &str, dir: &Path) -> TrialOutcome {
+        let started = Instant::now();
+        let mut panicked = false;
+        let result = match &mut self.state {
+            Err(e) => Err(e.clone()),
+            Ok((session, ast)) => {
+                // A panic is a bug in magic, but one trial's bug must not
+                // end the batch: record it and rebuild this worker's engine.
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    run_in(session, ast, options, name, dir)
+                }))
+                .unwrap_or_else(|_| {
+                    panicked = true;
+                    Err("internal error (a bug in magic): the run panicked".to_string())
+                })
+            }
+        };
+        if panicked {
+            *self = Worker::new(options);
+        }
+        let seconds = started.elapsed().as_secs_f64();
+        match result {
+            Ok(results) => TrialOutcome {
+                trial: name.to_string(),
+                dir: dir.to_path_buf(),
+                error: None,
+                seconds,
+                results,
+            },
+            Err(error) => TrialOutcome {
+                trial: name.to_string(),
+                dir: dir.to_path_buf(),
+                error: Some(error),
+                seconds,
+                results: Vec::new(),
+            },
+        }
+    }
+}
+
+fn run_in(
+    session: &mut Session,
+    ast: &rhai::AST,
+    options: &BatchOptions,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<(String, String)>, String> {
+    if !dir.is_dir() {
+        return Err(format!(
+            "error: the trial folder '{}' does not exist",
+            dir.display()
+        ));
+    }
+    session.retarget(dir.to_path_buf(), options.out_dir.join(name));
+    for assignment in &options.vars {
+        let (var, value) = parse_assignment(assignment)?;
+        session.set_var(var, value);
+    }
+    session.set_var("trial", Dynamic::from(name.to_string()));
+    let value = session.run_ast(ast).map_err(|e| e.to_string())?;
+    Ok(scalar_results(&value))
+}
+
+/// The entries of a returned map that fit in one CSV cell: numbers,
+/// booleans and strings. Anything else (arrays, maps, unit) is left out.
+fn scalar_results(value: &Dynamic) -> Vec<(String, String)> {
+    let Some(map) = value.read_lock::<rhai::Map>() else {
+        return Vec::new();
+    };
+    map.iter()
+        .filter_map(|(k, v)| {
+            let text = if let Ok(x) = v.as_float() {
+                x.to_string()
+            } else if let Ok(i) = v.as_int() {
+                i.to_string()
+            } else if let Ok(b) = v.as_bool() {
+                b.to_string()
+            } else if v.is_string() {
+                v.to_string()
+            } else {
+                return None;
+            };
+            Some((k.to_string(), text))
+        })
+        .collect()
+}
+
+/// Writes `summary.csv`: trial, status, seconds, error, then one column per
+/// result name (in order of first appearance), empty where a trial has none.
+pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
+    let mut columns: Vec<&str> = Vec::new();
+    for o in outcomes {
+        for (k, _) in &o.results {
+            if !columns.contains(&k.as_str()) {
+                columns.push(k);
+            }
+        }
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| format!("error: summary: {e}");
+    let mut header = vec!["trial", "status", "seconds", "error"];
+    header.extend(&columns);
+    w.write_record(&header).map_err(csv_err)?;
+    for o in outcomes {
+        let mut row = vec![
+            o.trial.clone(),
+            if o.ok() { "ok" } else { "failed" }.to_string(),
+            format!("{:.4}", o.seconds),
+            o.error.clone().unwrap_or_default(),
+        ];
+        for c in &columns {
+            let cell = o.results.iter().find(|(k, _)| k == c).map(|(_, v)| v);
+            row.push(cell.cloned().unwrap_or_default());
+        }
+        w.write_record(&row).map_err(csv_err)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| format!("error: summary: {e}"))?;
+    crate::io::atomic::write(path, &bytes)
+        .map_err(|e| format!("error: cannot write '{}': {e}", path.display()))
+}
+
+/// The summary's file name: `summary.csv`, or `summary-shard-I-of-N.csv` so
+/// the jobs of an array writing to one folder do not overwrite each other.
+pub fn summary_name(shard: Option<Shard>) -> String {
+    match shard {
+        None => "summary.csv".to_string(),
+        Some(s) => format!("summary-shard-{}-of-{}.csv", s.index, s.count),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shard_parses_and_refuses_out_of_range() {
+        assert_eq!(
+            "1/4".parse::<Shard>(),
+            Ok(Shard { index: 1, count: 4 })
+        );
+        assert!("4/4".parse::<Shard>().is_err());
+        assert!("0/0".parse::<Shard>().is_err());
+        assert!("x/2".parse::<Shard>().is_err());
+        assert!("3".parse::<Shard>().is_err());
+    }
+
+    #[test]
+    fn shards_partition_the_sorted_list() {
+        let trials: Vec<PathBuf> = (0..10).rev().map(|i| PathBuf::from(format!("t{i}"))).collect();
+        let mut all = Vec::new();
+        for index in 0..3 {
+            let part = select_trials(&trials, Some(Shard { index, count: 3 }));
+            assert_eq!(part.len(), if index == 0 { 4 } else { 3 });
+            all.extend(part);
+        }
+        all.sort();
+        assert_eq!(all, select_trials(&trials, None));
+        assert_eq!(
+            select_trials(&trials, Some(Shard { index: 1, count: 3 })),
+            vec![PathBuf::from("t1"), PathBuf::from("t4"), PathBuf::from("t7")]
+        );
+    }
+}

@@ -1,0 +1,503 @@
+//! `magic repl`: the interactive prompt. Each entry runs in one session, so
+//! frames, variables and macro results stay between lines; `:` commands
+//! inspect the workspace and write a journal that `magic run` replays.
+//!
+//! Line editing, history (saved in the config folder) and reverse search
+//! (Ctrl-R) come from rustyline; an entry with open brackets continues on
+//! the next line. With standard input not a terminal the same loop reads
+//! lines from the pipe, and the exit code says whether any entry failed.
+
+use super::run::LimitArgs;
+use crate::script::{Session, SessionOptions};
+use clap::Args;
+use rustyline::completion::Completer;
+use rustyline::error::ReadlineError;
+use rustyline::highlight::Highlighter;
+use rustyline::hint::Hinter;
+use rustyline::history::DefaultHistory;
+use rustyline::validate::{ValidationContext, ValidationResult, Validator};
+use rustyline::{Context, Editor, Helper};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct ReplArgs {
+    /// The trial folder: relative names in readi2/read resolve here.
+    #[arg(long, default_value = ".")]
+    pub data: PathBuf,
+    /// Where plots, writes and journals go.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Extra macro folder, searched before the built-ins (repeatable).
+    #[arg(long = "macros", value_name = "DIR")]
+    pub macro_dirs: Vec<PathBuf>,
+    /// Do not run the startup script (CONFIG/magic/startup.rhai).
+    #[arg(long)]
+    pub no_startup: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+const META_HELP: &str = concat!(
+    "  :help [COMMAND]   list the commands, or one command's rules\n",
+    "  :frames           every written frame: points, min, max, mean, last command\n",
+    "  :vars             the variables and their values\n",
+    "  :plot N [M ...]   plot frames (first as triangles) to a PNG in --out\n",
+    "  :run FILE         run a script file in this session\n",
+    "  :journal FILE     write the session so far as a script (in --out)\n",
+    "  :quit             leave (or Ctrl-D)",
+);
+
+const META_COMMANDS: &[&str] = &[
+    ":help", ":frames", ":vars", ":plot", ":run", ":journal", ":quit",
+];
+
+/// The folder for history and the startup script: `MAGIC_CONFIG_DIR`, else
+/// the platform's config folder + `magic`.
+fn config_dir() -> Option<PathBuf> {
+    std::env::var_os("MAGIC_CONFIG_DIR")
+        .map(PathBuf::from)
+        .or_else(|| dirs::config_dir().map(|d| d.join("magic")))
+}
+
+pub fn repl(args: ReplArgs) -> Result<(), String> {
+    if !args.data.is_dir() {
+        return Err(format!(
+            "error: the data folder '{}' does not exist",
+            args.data.display()
+        ));
+    }
+    let session = Session::new(SessionOptions {
+        data_dir: args.data.clone(),
+        out_dir: args.out.clone(),
+        macro_dirs: args.macro_dirs.clone(),
+        allow_any_path: args.limits.allow_any_path,
+        limits: args.limits.limits()?,
+    })
+    .map_err(|e| e.to_string())?;
+    let interactive = std::io::stdin().is_terminal();
+    let mut repl = Repl::new(session);
+
+    let mut editor: Editor<ReplHelper, DefaultHistory> =
+        Editor::new().map_err(|e| format!("error: cannot start the line editor: {e}"))?;
+    editor.set_helper(Some(ReplHelper {
+        names: repl.completion_names(),
+    }));
+    let config = config_dir();
+    let history = config.as_ref().map(|d| d.join("history.txt"));
+    if let Some(h) = history.as_ref().filter(|h| h.exists()) {
+        // A damaged history file costs the user their history, not the session.
+        if let Err(e) = editor.load_history(h) {
+            eprintln!("warning: cannot read history '{}': {e}", h.display());
+        }
+    }
+    if let Some(startup) = config.as_ref().map(|d| d.join("startup.rhai")) {
+        if startup.is_file() && !args.no_startup {
+            repl.run_file(&startup);
+            if interactive {
+                println!("ran startup script {}", startup.display());
+            }
+        }
+    }
+    if interactive {
+        println!("magic repl: MAGIC commands and macros; :help for more, Ctrl-D to leave.");
+    }
+
+    loop {
+        match editor.readline("magic> ") {
+            Ok(entry) => {
+                if !entry.trim().is_empty() {
+                    let _ = editor.add_history_entry(entry.as_str());
+                }
+                if repl.handle(&entry) == Flow::Quit {
+                    break;
+                }
+                if let Some(helper) = editor.helper_mut() {
+                    helper.names = repl.completion_names();
+                }
+            }
+            Err(ReadlineError::Interrupted) => continue,
+            Err(ReadlineError::Eof) => break,
+            Err(e) => return Err(format!("error: reading input: {e}")),
+        }
+    }
+    if let Some(h) = history {
+        let saved = std::fs::create_dir_all(h.parent().unwrap_or(Path::new(".")))
+            .map_err(|e| e.to_string())
+            .and_then(|()| editor.save_history(&h).map_err(|e| e.to_string()));
+        if let Err(e) = saved {
+            eprintln!("warning: cannot save history to '{}': {e}", h.display());
+        }
+    }
+    if !interactive && repl.failures > 0 {
+        return Err(format!(
+            "repl: {} of the entries read from standard input failed",
+            repl.failures
+        ));
+    }
+    Ok(())
+}
+
+#[derive(Debug, PartialEq, Eq)]
+enum Flow {
+    Continue,
+    Quit,
+}
+
+/// The session and what the REPL remembers of it.
+struct Repl {
+    session: Session,
+    /// Entries that ran without error, in order: the journal.
+    journal: Vec<String>,
+    entries: usize,
+    failures: usize,
+}
+
+impl Repl {
+    fn new(session: Session) -> Repl {
+        Repl {
+            session,
+            journal: Vec::new(),
+            entries: 0,
+            failures: 0,
+        }
+    }
+
+    fn handle(&mut self, entry: &str) -> Flow {
+        let text = entry.trim();
+        if text.is_empty() || (text.starts_with("//") && !text.contains('\n')) {
+            return Flow::Continue;
+        }
+        if let Some(meta) = text.strip_prefix(':') {
+            return self.meta(meta);
+        }
+        self.entries += 1;
+        let label = format!("<input {}>", self.entries);
+        match self.session.run_source(&label, text) {
+            Ok(value) => {
+                if !value.is_unit() {
+                    println!("{}", show(&value));
+                }
+                self.journal.push(text.to_string());
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+        Flow::Continue
+    }
+
+    fn fail(&mut self, message: String) {
+        eprintln!("{message}");
+        self.failures += 1;
+    }
+
+    fn meta(&mut self, meta: &str) -> Flow {
+        let mut words = meta.split_whitespace();
+        let command = words.next().unwrap_or("");
+        let rest: Vec<&str> = words.collect();
+        match command {
+            "help" | "h" => match super::help_text(rest.first().copied()) {
+                Ok(text) if rest.is_empty() => println!("{META_HELP}\n{text}"),
+                Ok(text) => print!("{text}"),
+                Err(e) => self.fail(e),
+            },
+            "frames" => self.frames(),
+            "vars" => self.vars(),
+            "plot" => self.plot(&rest),
+            "run" => match rest.as_slice() {
+                [file] => self.run_file(Path::new(file)),
+                _ => self.fail("error: :run takes one script file, as :run examples/gyro.rhai".into()),
+            },
+            "journal" => match rest.as_slice() {
+                [file] => self.write_journal(file),
+                _ => self.fail("error: :journal takes one file name, as :journal session.rhai".into()),
+            },
+            "quit" | "q" | "exit" => return Flow::Quit,
+            other => self.fail(format!(
+                "error: no REPL command `:{other}`; these are:\n{META_HELP}"
+            )),
+        }
+        Flow::Continue
+    }
+
+    fn frames(&self) {
+        let ws = self.session.workspace();
+        let written: Vec<usize> = ws.written_frames().collect();
+        if written.is_empty() {
+            println!("no frames written yet");
+            return;
+        }
+        println!(
+            "{:>5} {:>7} {:>12} {:>12} {:>12}  last written by",
+            "frame", "points", "min", "max", "mean"
+        );
+        for n in written {
+            let Some(f) = ws.frame(n) else { continue };
+            let v = &f.values;
+            let min = v.iter().copied().fold(f64::INFINITY, f64::min);
+            let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+            println!(
+                "{n:>5} {:>7} {:>12.6} {:>12.6} {:>12.6}  {}",
+                v.len(),
+                min,
+                max,
+                mean,
+                f.written_by
+            );
+        }
+    }
+
+    fn vars(&self) {
+        let names = self.session.var_names();
+        if names.is_empty() {
+            println!("no variables");
+        }
+        for name in names {
+            if let Some(value) = self.session.var(&name) {
+                println!("{name} = {}", show(&value));
+            }
+        }
+    }
+
+    fn plot(&mut self, frames: &[&str]) {
+        if frames.is_empty() || frames.iter().any(|f| f.parse::<i64>().is_err()) {
+            return self.fail(format!(
+                "error: :plot takes frame numbers, as :plot 27 40; found `{}`",
+                frames.join(" ")
+            ));
+        }
+        let call = format!("plot({});", frames.join(", "));
+        self.entries += 1;
+        let label = format!("<input {}>", self.entries);
+        match self.session.run_source(&label, &call) {
+            Ok(path) => {
+                println!("{path}");
+                self.journal.push(call);
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    fn run_file(&mut self, path: &Path) {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => return self.fail(format!("error: cannot read script '{}': {e}", path.display())),
+        };
+        match self.session.run_source(&path.display().to_string(), &text) {
+            Ok(value) => {
+                if !value.is_unit() {
+                    println!("{}", show(&value));
+                }
+                // The journal holds the text itself, so it replays without the file.
+                self.journal.push(format!(
+                    "// :run {}\n{}",
+                    path.display(),
+                    text.trim_end()
+                ));
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    fn write_journal(&mut self, name: &str) {
+        let resolved = self.session.sandbox().write_path(":journal", name);
+        let path = match resolved {
+            Ok(p) => p,
+            Err(e) => return self.fail(format!("error: {e}")),
+        };
+        let data = self.session.sandbox().data_dir.clone();
+        let mut text = format!(
+            "// magic repl journal: the entries that ran without error, in order.\n// Replay: magic run {} --data {}\n\n",
+            path.display(),
+            data.display()
+        );
+        for entry in &self.journal {
+            text.push_str(entry);
+            if !entry.ends_with(';') && !entry.ends_with('}') {
+                text.push(';');
+            }
+            text.push('\n');
+        }
+        match crate::io::atomic::write(&path, text.as_bytes()) {
+            Ok(()) => println!("{}", path.display()),
+            Err(e) => self.fail(format!("error: cannot write '{}': {e}", path.display())),
+        }
+    }
+
+    /// Commands, plotting commands, macros, variables and `:` commands.
+    fn completion_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = crate::script::catalog::COMMANDS
+            .iter()
+            .map(|c| c.name.to_string())
+            .collect();
+        for (signature, _) in crate::script::plotting::PLOT_COMMANDS {
+            let name: String = signature
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            names.push(name);
+        }
+        names.extend(self.session.macros().iter().map(|m| m.name.clone()));
+        names.extend(self.session.var_names());
+        names.extend(META_COMMANDS.iter().map(|s| s.to_string()));
+        names.sort();
+        names.dedup();
+        names
+    }
+}
+
+/// A value as the REPL prints it: maps one entry per line.
+fn show(value: &rhai::Dynamic) -> String {
+    if let Some(map) = value.read_lock::<rhai::Map>() {
+        let lines: Vec<String> = map.iter().map(|(k, v)| format!("  {k} = {v}")).collect();
+        format!("#{{\n{}\n}}", lines.join("\n"))
+    } else {
+        value.to_string()
+    }
+}
+
+/// Completion and the multi-line rule.
+struct ReplHelper {
+    names: Vec<String>,
+}
+
+impl Completer for ReplHelper {
+    type Candidate = String;
+
+    fn complete(
+        &self,
+        line: &str,
+        pos: usize,
+        _ctx: &Context<'_>,
+    ) -> rustyline::Result<(usize, Vec<String>)> {
+        let (start, candidates) = complete_word(&self.names, line, pos);
+        Ok((start, candidates))
+    }
+}
+
+/// The word before `pos` and the names it begins (a `:` word only at the
+/// start of the line).
+fn complete_word(names: &[String], line: &str, pos: usize) -> (usize, Vec<String>) {
+    let before = &line[..pos];
+    let start = before
+        .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .map_or(0, |i| i + 1);
+    let (start, word) = if start > 0 && before[..start].trim() == ":" {
+        (start - 1, &before[start - 1..])
+    } else {
+        (start, &before[start..])
+    };
+    if word.is_empty() {
+        return (start, Vec::new());
+    }
+    let candidates = names
+        .iter()
+        .filter(|n| n.starts_with(word) && (n.starts_with(':') == word.starts_with(':')))
+        .cloned()
+        .collect();
+    (start, candidates)
+}
+
+impl Hinter for ReplHelper {
+    type Hint = String;
+}
+
+impl Highlighter for ReplHelper {}
+
+impl Validator for ReplHelper {
+    fn validate(&self, ctx: &mut ValidationContext) -> rustyline::Result<ValidationResult> {
+        Ok(if is_incomplete(ctx.input()) {
+            ValidationResult::Incomplete
+        } else {
+            ValidationResult::Valid(None)
+        })
+    }
+}
+
+impl Helper for ReplHelper {}
+
+/// True while brackets opened outside strings and comments are not yet
+/// closed: the entry continues on the next line. Unbalanced closers are left
+/// for the parser to report.
+fn is_incomplete(text: &str) -> bool {
+    if text.trim_start().starts_with(':') {
+        return false;
+    }
+    let mut depth = 0i32;
+    let mut chars = text.chars().peekable();
+    let mut in_block_comment = false;
+    while let Some(c) = chars.next() {
+        if in_block_comment {
+            if c == '*' && chars.peek() == Some(&'/') {
+                chars.next();
+                in_block_comment = false;
+            }
+            continue;
+        }
+        match c {
+            '/' if chars.peek() == Some(&'/') => {
+                // A line comment: skip to the end of the line.
+                for c in chars.by_ref() {
+                    if c == '\n' {
+                        break;
+                    }
+                }
+            }
+            '/' if chars.peek() == Some(&'*') => {
+                chars.next();
+                in_block_comment = true;
+            }
+            '"' | '`' | '\'' => {
+                let quote = c;
+                let mut closed = false;
+                while let Some(s) = chars.next() {
+                    if s == '\\' {
+                        chars.next();
+                    } else if s == quote {
+                        closed = true;
+                        break;
+                    }
+                }
+                // Only a back-tick string may span lines.
+                if !closed && quote == '`' {
+                    return true;
+                }
+            }
+            '(' | '[' | '{' => depth += 1,
+            ')' | ']' | '}' => depth -= 1,
+            _ => {}
+        }
+    }
+    depth > 0 || in_block_comment
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn open_brackets_continue_the_entry() {
+        assert!(is_incomplete("for i in 1..3 {"));
+        assert!(is_incomplete("let m = #{ a: 1,"));
+        assert!(is_incomplete("addc(1,"));
+        assert!(is_incomplete("let s = `two\nlines"));
+        assert!(is_incomplete("/* a comment"));
+        assert!(!is_incomplete("for i in 1..3 { print(i); }"));
+        assert!(!is_incomplete("let s = \"(\";"));
+        assert!(!is_incomplete("addc(1, 2, 3); // (open in a comment"));
+        assert!(!is_incomplete("x)"), "a stray closer is the parser's to report");
+        assert!(!is_incomplete(":plot 1 2"));
+    }
+
+    #[test]
+    fn completion_finds_commands_macros_and_meta_commands() {
+        let names: Vec<String> = ["accs", "addc", "add", "derivx", ":frames", ":help"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(complete_word(&names, "ad", 2), (0, vec!["addc".into(), "add".into()]));
+        assert_eq!(complete_word(&names, "x = der", 7), (4, vec!["derivx".into()]));
+        assert_eq!(complete_word(&names, ":fr", 3), (0, vec![":frames".into()]));
+        assert_eq!(complete_word(&names, "", 0), (0, vec![]));
+    }
+}
