@@ -91,11 +91,7 @@ pub fn select_trials(trials: &[PathBuf], shard: Option<Shard>) -> Vec<PathBuf> {
     sorted.dedup();
     match shard {
         None => sorted,
-        Some(s) => sorted
-            .into_iter()
-            .skip(s.index)
-            .step_by(s.count)
-            .collect(),
+        Some(s) => sorted.into_iter().skip(s.index).step_by(s.count).collect(),
     }
 }
 
@@ -120,18 +116,7 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
         .compile_file(&options.script)
         .map_err(|e| e.to_string())?;
 
-    std::fs::create_dir_all(&options.out_dir).map_err(|e| {
-        format!(
-            "error: cannot create the output folder '{}': {e}",
-            options.out_dir.display()
-        )
-    })?;
-    let out = std::fs::canonicalize(&options.out_dir).map_err(|e| {
-        format!(
-            "error: cannot resolve the output folder '{}': {e}",
-            options.out_dir.display()
-        )
-    })?;
+    let out = absolute_lenient(&options.out_dir);
     let mut names: Vec<String> = Vec::with_capacity(trials.len());
     let mut seen = std::collections::HashMap::new();
     for dir in trials {
@@ -155,7 +140,36 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
         }
         names.push(name);
     }
+    std::fs::create_dir_all(&options.out_dir).map_err(|e| {
+        format!(
+            "error: cannot create the output folder '{}': {e}",
+            options.out_dir.display()
+        )
+    })?;
     Ok(names)
+}
+
+/// `path` with symbolic links and `..` resolved as far as it exists, the
+/// rest appended: where a folder that does not exist yet would be made.
+fn absolute_lenient(path: &Path) -> PathBuf {
+    let mut existing = path.to_path_buf();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(real) = std::fs::canonicalize(&existing) {
+            return rest.iter().rev().fold(real, |p, c| p.join(c));
+        }
+        match (existing.parent(), existing.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                existing = if parent.as_os_str().is_empty() {
+                    PathBuf::from(".")
+                } else {
+                    parent.to_path_buf()
+                };
+            }
+            _ => return path.to_path_buf(),
+        }
+    }
 }
 
 /// Runs the script on every selected trial. `on_done` is called from the
@@ -328,9 +342,7 @@ pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), Strin
         }
         w.write_record(&row).map_err(csv_err)?;
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| format!("error: summary: {e}"))?;
+    let bytes = w.into_inner().map_err(|e| format!("error: summary: {e}"))?;
     crate::io::atomic::write(path, &bytes)
         .map_err(|e| format!("error: cannot write '{}': {e}", path.display()))
 }
@@ -350,10 +362,7 @@ mod tests {
 
     #[test]
     fn shard_parses_and_refuses_out_of_range() {
-        assert_eq!(
-            "1/4".parse::<Shard>(),
-            Ok(Shard { index: 1, count: 4 })
-        );
+        assert_eq!("1/4".parse::<Shard>(), Ok(Shard { index: 1, count: 4 }));
         assert!("4/4".parse::<Shard>().is_err());
         assert!("0/0".parse::<Shard>().is_err());
         assert!("x/2".parse::<Shard>().is_err());
@@ -362,7 +371,10 @@ mod tests {
 
     #[test]
     fn shards_partition_the_sorted_list() {
-        let trials: Vec<PathBuf> = (0..10).rev().map(|i| PathBuf::from(format!("t{i}"))).collect();
+        let trials: Vec<PathBuf> = (0..10)
+            .rev()
+            .map(|i| PathBuf::from(format!("t{i}")))
+            .collect();
         let mut all = Vec::new();
         for index in 0..3 {
             let part = select_trials(&trials, Some(Shard { index, count: 3 }));
@@ -373,7 +385,11 @@ mod tests {
         assert_eq!(all, select_trials(&trials, None));
         assert_eq!(
             select_trials(&trials, Some(Shard { index: 1, count: 3 })),
-            vec![PathBuf::from("t1"), PathBuf::from("t4"), PathBuf::from("t7")]
+            vec![
+                PathBuf::from("t1"),
+                PathBuf::from("t4"),
+                PathBuf::from("t7")
+            ]
         );
     }
 }

@@ -205,11 +205,13 @@ impl Repl {
             "plot" => self.plot(&rest),
             "run" => match rest.as_slice() {
                 [file] => self.run_file(Path::new(file)),
-                _ => self.fail("error: :run takes one script file, as :run examples/gyro.rhai".into()),
+                _ => self
+                    .fail("error: :run takes one script file, as :run examples/gyro.rhai".into()),
             },
             "journal" => match rest.as_slice() {
                 [file] => self.write_journal(file),
-                _ => self.fail("error: :journal takes one file name, as :journal session.rhai".into()),
+                _ => self
+                    .fail("error: :journal takes one file name, as :journal session.rhai".into()),
             },
             "quit" | "q" | "exit" => return Flow::Quit,
             other => self.fail(format!(
@@ -281,7 +283,12 @@ impl Repl {
     fn run_file(&mut self, path: &Path) {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
-            Err(e) => return self.fail(format!("error: cannot read script '{}': {e}", path.display())),
+            Err(e) => {
+                return self.fail(format!(
+                    "error: cannot read script '{}': {e}",
+                    path.display()
+                ))
+            }
         };
         match self.session.run_source(&path.display().to_string(), &text) {
             Ok(value) => {
@@ -289,11 +296,8 @@ impl Repl {
                     println!("{}", show(&value));
                 }
                 // The journal holds the text itself, so it replays without the file.
-                self.journal.push(format!(
-                    "// :run {}\n{}",
-                    path.display(),
-                    text.trim_end()
-                ));
+                self.journal
+                    .push(format!("// :run {}\n{}", path.display(), text.trim_end()));
             }
             Err(e) => self.fail(e.to_string()),
         }
@@ -485,7 +489,10 @@ mod tests {
         assert!(!is_incomplete("for i in 1..3 { print(i); }"));
         assert!(!is_incomplete("let s = \"(\";"));
         assert!(!is_incomplete("addc(1, 2, 3); // (open in a comment"));
-        assert!(!is_incomplete("x)"), "a stray closer is the parser's to report");
+        assert!(
+            !is_incomplete("x)"),
+            "a stray closer is the parser's to report"
+        );
         assert!(!is_incomplete(":plot 1 2"));
     }
 
@@ -495,8 +502,14 @@ mod tests {
             .iter()
             .map(|s| s.to_string())
             .collect();
-        assert_eq!(complete_word(&names, "ad", 2), (0, vec!["addc".into(), "add".into()]));
-        assert_eq!(complete_word(&names, "x = der", 7), (4, vec!["derivx".into()]));
+        assert_eq!(
+            complete_word(&names, "ad", 2),
+            (0, vec!["addc".into(), "add".into()])
+        );
+        assert_eq!(
+            complete_word(&names, "x = der", 7),
+            (4, vec!["derivx".into()])
+        );
         assert_eq!(complete_word(&names, ":fr", 3), (0, vec![":frames".into()]));
         assert_eq!(complete_word(&names, "", 0), (0, vec![]));
     }

@@ -129,10 +129,7 @@ fn unknown_function(signature: &str) -> String {
         .split_once(" (")
         .map_or((signature, ""), |(n, t)| (n, t.trim_end_matches(')')));
     if let Some(c) = super::catalog::find(name) {
-        return format!(
-            "`{name}` cannot take ({types}); it is {}",
-            c.signature
-        );
+        return format!("`{name}` cannot take ({types}); it is {}", c.signature);
     }
     let plot_names = super::plotting::PLOT_COMMANDS
         .iter()

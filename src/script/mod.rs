@@ -279,7 +279,7 @@ impl Session {
     }
 }
 
-/// `NAME=VALUE`: VALUE as an integer, a float, else a string.
+/// `NAME=VALUE`: VALUE as an integer, a float, `true`/`false`, else a string.
 pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
     let (name, value) = text
         .split_once('=')
@@ -301,6 +301,8 @@ pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
             return Err(format!("error: --set {name}: {x} is not a finite number"));
         }
         Dynamic::from_float(x)
+    } else if let Ok(b) = value.parse::<bool>() {
+        Dynamic::from_bool(b)
     } else {
         Dynamic::from(value.to_string())
     };

@@ -172,7 +172,11 @@ fn quick(shared: &Shared, values: &[Dynamic]) -> RhaiResult<String> {
 }
 
 fn save_figure(shared: &Shared, command: &str, fig: &Figure, name: &str) -> RhaiResult<String> {
-    let path = shared.sandbox.borrow().write_path(command, name).or_else(fail)?;
+    let path = shared
+        .sandbox
+        .borrow()
+        .write_path(command, name)
+        .or_else(fail)?;
     fig.save(&path)
         .or_else(|e| fail(format!("{command}: {e}")))?;
     Ok(path.display().to_string())

@@ -1,0 +1,31 @@
+// One Watson rate-sensor trial as a batch step: fit the arm, convert,
+// run accs, compare rates, draw one figure. The trial folders hold the
+// recordings and `magic armfit`'s coefficient files (acoeff, bcoeff), which
+// the sensor macro reads:
+//
+//   for t in trials/*; do magic armfit $t; done
+//   magic batch --script examples/batch_watson.rhai trials/* --out out/batch
+//
+// `trial` (the folder's name) is set by `magic batch`; `plate` may be given
+// with --set plate=0 for the vertical table. The returned map's numbers are
+// the columns of summary.csv.
+
+let plate = if is_def_var("plate") { plate } else { 1 };
+let fit = armfit();          // omega0 in rad/s and the data system's delay
+let arm_delay = fit.filter_delay_s * 3.0;   // in 3 Hz samples: the fractional alignment
+expt(plate, 0);
+watson();
+accs(fit.omega0);
+
+sub(51, 9, 45);              // measured minus encoder-derived rate, deg/s
+let rate = regress(51, 9);
+let png = if is_def_var("png") { png } else { true };
+if png {
+    plot(51, 9, "rate.png");
+}
+#{
+    omega0: fit.omega0,
+    repaired: fit.repaired,
+    rate_rms_diff: examine(45).std,
+    scale_deg_s_per_v: 3.0 * rate.slope,
+}
