@@ -218,24 +218,20 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
             s = next;
         }
     };
-    let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
-    let mut rhs = DVector::<f64>::zeros(unknowns);
+    // The design matrix once; nalgebra's matrix products form the normal
+    // equations (much faster than summing outer products point by point).
+    let mut design = DMatrix::<f64>::zeros(used.len(), unknowns);
+    let mut times = DVector::<f64>::zeros(used.len());
     let mut row = vec![0.0; unknowns];
-    for &i in &used {
+    for (r, &i) in used.iter().enumerate() {
         features(unwrapped[i], &mut row);
-        let t = i as f64 / SAMPLE_HZ;
-        for j in 0..unknowns {
-            rhs[j] += row[j] * t;
-            for k in j..unknowns {
-                normal[(j, k)] += row[j] * row[k];
-            }
+        for (j, &v) in row.iter().enumerate() {
+            design[(r, j)] = v;
         }
+        times[r] = i as f64 / SAMPLE_HZ;
     }
-    for j in 0..unknowns {
-        for k in 0..j {
-            normal[(j, k)] = normal[(k, j)];
-        }
-    }
+    let normal = design.tr_mul(&design);
+    let rhs = design.tr_mul(&times);
     let coef = normal
         .cholesky()
         .ok_or(ArmfitError::Singular { path: path.clone() })?
@@ -244,12 +240,7 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
     if seconds_per_rad <= 0.0 {
         return Err(ArmfitError::Singular { path });
     }
-    let mut sum_sq = 0.0;
-    for &i in &used {
-        features(unwrapped[i], &mut row);
-        let model: f64 = row.iter().zip(coef.iter()).map(|(x, c)| x * c).sum();
-        sum_sq += (i as f64 / SAMPLE_HZ - model).powi(2);
-    }
+    let sum_sq = (&times - &design * &coef).norm_squared();
     // A time misfit δt is an angle misfit ω δt.
     let residual_deg = (sum_sq / used.len() as f64).sqrt() / seconds_per_rad * 180.0 / PI;
 
@@ -258,19 +249,29 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
     let mut mean_omega = 0.0;
     let mut sin_sums = [0.0; ARM_HARMONICS];
     let mut cos_sums = [0.0; ARM_HARMONICS];
+    let mut sines = [0.0; MAX_FIT_HARMONICS];
+    let mut cosines = [0.0; MAX_FIT_HARMONICS];
     for j in 0..grid {
         let theta = 2.0 * PI * j as f64 / grid as f64;
+        // sin nθ, cos nθ by the angle-sum recurrence: one sin_cos per point.
+        let (s1, c1) = theta.sin_cos();
+        let (mut s, mut c) = (s1, c1);
+        for n in 0..fit_harmonics {
+            sines[n] = s;
+            cosines[n] = c;
+            let next = s * c1 + c * s1;
+            c = c * c1 - s * s1;
+            s = next;
+        }
         let mut g = seconds_per_rad;
         for n in 1..=fit_harmonics {
-            let (s, c) = (n as f64 * theta).sin_cos();
-            g += coef[2 * n] * c + coef[2 * n + 1] * s;
+            g += coef[2 * n] * cosines[n - 1] + coef[2 * n + 1] * sines[n - 1];
         }
         let omega = 1.0 / g;
         mean_omega += omega;
         for n in 0..ARM_HARMONICS {
-            let (s, c) = ((n + 1) as f64 * theta).sin_cos();
-            sin_sums[n] += omega * s;
-            cos_sums[n] += omega * c;
+            sin_sums[n] += omega * sines[n];
+            cos_sums[n] += omega * cosines[n];
         }
     }
     mean_omega /= grid as f64;
