@@ -116,7 +116,7 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
         .compile_file(&options.script)
         .map_err(|e| e.to_string())?;
 
-    let out = absolute_lenient(&options.out_dir);
+    let out = crate::script::paths::resolve_lenient(&options.out_dir);
     let mut names: Vec<String> = Vec::with_capacity(trials.len());
     let mut seen = std::collections::HashMap::new();
     for dir in trials {
@@ -126,6 +126,13 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
                     "error: the output folder '{}' lies inside the trial folder '{}'; outputs never go into a data folder",
                     options.out_dir.display(),
                     dir.display()
+                ));
+            }
+            if real.starts_with(&out) {
+                return Err(format!(
+                    "error: the trial folder '{}' lies inside the output folder '{}', where a trial's outputs could land on its recordings; give --out a folder of its own",
+                    dir.display(),
+                    options.out_dir.display()
                 ));
             }
         }
@@ -147,29 +154,6 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
         )
     })?;
     Ok(names)
-}
-
-/// `path` with symbolic links and `..` resolved as far as it exists, the
-/// rest appended: where a folder that does not exist yet would be made.
-fn absolute_lenient(path: &Path) -> PathBuf {
-    let mut existing = path.to_path_buf();
-    let mut rest = Vec::new();
-    loop {
-        if let Ok(real) = std::fs::canonicalize(&existing) {
-            return rest.iter().rev().fold(real, |p, c| p.join(c));
-        }
-        match (existing.parent(), existing.file_name()) {
-            (Some(parent), Some(name)) => {
-                rest.push(name.to_os_string());
-                existing = if parent.as_os_str().is_empty() {
-                    PathBuf::from(".")
-                } else {
-                    parent.to_path_buf()
-                };
-            }
-            _ => return path.to_path_buf(),
-        }
-    }
 }
 
 /// Runs the script on every selected trial. `on_done` is called from the

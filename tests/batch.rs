@@ -226,6 +226,18 @@ fn refuses_an_output_folder_inside_a_trial_and_clashing_names() {
     assert!(!r.status.success());
     assert!(stderr.contains("lies inside the trial folder"), "{stderr}");
 
+    // An output folder holding the trials would put outputs beside recordings.
+    let r = batch(&[
+        "--script",
+        script().to_str().unwrap(),
+        "--out",
+        root.join("a").to_str().unwrap(),
+        trials[0].to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success());
+    assert!(stderr.contains("lies inside the output folder"), "{stderr}");
+
     // Two folders named watson1 would mix their outputs.
     let twin = watson_trials(&root.join("b"), 1);
     let r = batch(&[

@@ -210,3 +210,45 @@ fn every_table_command_is_callable_from_scripts() {
         }
     }
 }
+
+#[test]
+fn an_output_folder_that_is_or_holds_the_data_folder_is_refused() {
+    let dir = temp_dir("outdata");
+    let data = dir.join("trial");
+    std::fs::create_dir_all(&data).unwrap();
+    std::fs::write(data.join("phi.mg2"), [1u8, 0, 2, 0]).unwrap();
+    let script = dir.join("w.rhai");
+    std::fs::write(
+        &script,
+        "point(1, 2); readi2(1, \"phi.mg2\"); writei2(1, \"trial/phi.mg2\");\n",
+    )
+    .unwrap();
+    for out in [data.clone(), dir.clone()] {
+        let r = magic()
+            .arg("run")
+            .arg(&script)
+            .arg("--data")
+            .arg(&data)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("write over the recordings"), "{stderr}");
+    }
+    assert_eq!(std::fs::read(data.join("phi.mg2")).unwrap(), [1u8, 0, 2, 0]);
+    // A new folder inside the data folder reaches no recording: allowed.
+    let r = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&data)
+        .arg("--out")
+        .arg(data.join("out"))
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(data.join("out/trial/phi.mg2").is_file());
+    assert_eq!(std::fs::read(data.join("phi.mg2")).unwrap(), [1u8, 0, 2, 0]);
+}

@@ -67,6 +67,9 @@ pub fn repl(args: ReplArgs) -> Result<(), String> {
             args.data.display()
         ));
     }
+    if !args.limits.allow_any_path {
+        crate::script::paths::check_out_dir(&args.data, &args.out)?;
+    }
     let session = Session::new(SessionOptions {
         data_dir: args.data.clone(),
         out_dir: args.out.clone(),

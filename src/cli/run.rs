@@ -92,6 +92,9 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             args.data.display()
         ));
     }
+    if !args.limits.allow_any_path {
+        crate::script::paths::check_out_dir(&args.data, &args.out)?;
+    }
     let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
     let mut session = Session::new(options).map_err(|e| e.to_string())?;
     for assignment in &args.set {

@@ -11,7 +11,7 @@ mod args;
 pub mod catalog;
 mod error;
 pub mod macros;
-mod paths;
+pub mod paths;
 pub mod plotting;
 
 pub use error::{Location, ScriptError};

@@ -100,3 +100,43 @@ impl Sandbox {
         Ok(target)
     }
 }
+
+/// `path` with symbolic links and `..` resolved as far as it exists, the
+/// rest appended: where a folder that does not exist yet would be made.
+pub fn resolve_lenient(path: &Path) -> PathBuf {
+    let mut existing = path.to_path_buf();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(real) = std::fs::canonicalize(&existing) {
+            return rest.iter().rev().fold(real, |p, c| p.join(c));
+        }
+        match (existing.parent(), existing.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                existing = if parent.as_os_str().is_empty() {
+                    PathBuf::from(".")
+                } else {
+                    parent.to_path_buf()
+                };
+            }
+            _ => return path.to_path_buf(),
+        }
+    }
+}
+
+/// Refuses an output folder through which a script could write over the
+/// recordings: the data folder itself, or a folder that contains it. (A new
+/// folder inside the data folder is allowed: it reaches no recording.)
+pub fn check_out_dir(data_dir: &Path, out_dir: &Path) -> Result<(), String> {
+    let data = resolve_lenient(data_dir);
+    let out = resolve_lenient(out_dir);
+    if data.starts_with(&out) {
+        return Err(format!(
+            "error: the output folder '{}' {} the data folder '{}'; scripts would be able to write over the recordings: give --out a folder of its own (or --allow-any-path)",
+            out_dir.display(),
+            if data == out { "is" } else { "contains" },
+            data_dir.display()
+        ));
+    }
+    Ok(())
+}
