@@ -21,6 +21,7 @@ sub(51, 9, 45);              // measured minus encoder-derived rate, deg/s
 let rate = regress(51, 9);
 let png = if is_def_var("png") { png } else { true };
 if png {
+    point(3, 303);           // the first 100 s, as the memo's figures show
     plot(51, 9, "rate.png");
 }
 #{

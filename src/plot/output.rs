@@ -54,7 +54,10 @@ impl Figure {
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         let pixels = self.render_rgb()?;
         let mut png = Vec::new();
-        image::codecs::png::PngEncoder::new(&mut png)
+        // Fast deflate and the `Up` filter: a plot's rows are mostly alike,
+        // so this is as small as the adaptive filter and far quicker.
+        use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+        PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Up)
             .write_image(&pixels, self.width, self.height, image::ColorType::Rgb8)
             .map_err(|e| PlotError::Encode(e.to_string()))?;
         Ok(png)
