@@ -1,31 +1,37 @@
-//! Golden-image tests: each figure kind of the memo, rendered from closed-form
-//! synthetic data, compared by decoded pixels with `tests/golden/<name>.png`.
+//! Golden-image tests: every figure kind `magic paper` draws, rendered from
+//! fixed-seed simulated trials (the rig twin, armfit and the real example
+//! scripts, through `magic::paper::run_trial`) by the same figure builder
+//! `magic paper` uses (`magic::paper::figures::build_figure`), compared by
+//! decoded pixels with `tests/golden/<name>.png`.
 //!
 //! On a mismatch the test writes `target/golden/<name>.new.png` and
 //! `<name>.diff.png` and prints their paths. `UPDATE_GOLDEN=1 cargo test
 //! --test golden` rewrites the goldens (look at them before committing).
 
 use image::RgbImage;
-use magic::dsp::spectrum::{power_spectrum, Window};
-use magic::plot::{DelayBar, Figure, RefLine, Series};
-use std::f64::consts::PI;
+use magic::paper::figures::{build_figure, figure_trials};
+use magic::paper::{run_trial, trials, TrialResult};
+use magic::plot::Figure;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// Pass thresholds, in one place; a golden passes only if both hold.
 ///
 /// Measured with image-compare 0.3.1 `rgb_hybrid_compare` (1.0 = identical)
-/// on these four figures at 1000x700:
-/// - untouched build: score 1.000000 and 0 changed pixels (output is
-///   byte-identical run to run);
-/// - one plotted series scaled by 1.01 (`a_one_percent_change_fails`):
-///   fig07 0.988839 / 0.553 % of pixels changed, fig19 0.991380 / 0.468 %,
-///   fig20 with the rate *signal* x1.01 (PSD x1.0201) 0.998980 / 0.049 %,
-///   fig24 0.974094 / 0.924 %.
+/// at 1000x700 (`a_one_percent_change_fails` prints them):
+/// - untouched build: score 1.000000 and 0 changed pixels (the trials are
+///   simulated with fixed seeds and the output is byte-identical run to run);
+/// - the plotted frame of each figure scaled by 1.01 (score / pixels
+///   changed): fig05 (frame 2, whose PSD then moves by 2 %) 0.998591 /
+///   0.065 %, fig07 (56) 0.889706 / 3.471 %, fig10 (54) 0.985855 / 0.670 %,
+///   fig17 (54) 0.970795 / 1.094 %, fig19 (51) 0.987228 / 0.626 %, fig20
+///   (51) 0.999113 / 0.031 %, fig24 (51) 0.979086 / 0.708 %.
 ///
-/// A 1% change of a PSD itself is 0.0043 decade on an 8-decade log axis,
-/// about 0.3 px: it renders to identical pixels (score 1.000000), so no
-/// image threshold can see it; spectra values are checked numerically in
-/// `magic::dsp::spectrum`'s tests instead.
+/// The spectra are the closest calls: a 1 % change of a signal is a 2 %
+/// change of its PSD, 0.009 decade on a log axis, under a pixel, so only the
+/// anti-aliased edges of the curve move (fig20: 0.031 % of pixels, three
+/// times the threshold).
 ///
 /// So the thresholds sit far above a 1% change yet leave a little room for
 /// anti-aliasing noise from a future plotters or ab_glyph patch release.
@@ -33,154 +39,89 @@ const MIN_HYBRID_SCORE: f64 = 0.9999;
 /// Largest fraction of pixels allowed to differ at all (0.01 % = 70 pixels).
 const MAX_CHANGED_PIXEL_FRACTION: f64 = 0.0001;
 
-// The rig (MAGIC-NOTES §1, §5): arm radius, 3 Hz sampling.
-const ARM_RADIUS_M: f64 = 0.7523;
-const DT_S: f64 = 1.0 / 3.0;
-const DEG: f64 = PI / 180.0;
+/// The figure kinds of `src/paper/figures.rs`, one golden each: (golden
+/// name, memo figure, the frame that a 1 % change is applied to).
+const GOLDENS: [(&str, u32, i64); 7] = [
+    // One PSD on a log axis.
+    ("fig05_spectrum", 5, 2),
+    // Measured triangles over a calculated curve.
+    ("fig07_triangles_over_curve", 7, 56),
+    // Two PSDs, solid and dashed, on a log axis.
+    ("fig10_two_spectra", 10, 54),
+    // Triangles and curve plus a dashed overlay (φ/585).
+    ("fig17_dashed_overlay", 17, 54),
+    // A second y axis on the right, with dashed accelerations.
+    ("fig19_dual_axis", 19, 51),
+    // Log spectra on both axes, the rate ×1000 below 0.132 Hz.
+    ("fig20_log_spectrum", 20, 51),
+    // Dashed bounds of the true pitch and the Eq. 13 delay bar.
+    ("fig24_bounds_and_delay_bar", 24, 51),
+];
 
-fn times(n: usize) -> Vec<f64> {
-    (0..n).map(|i| i as f64 * DT_S).collect()
+fn output_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    target.join("golden")
 }
 
-/// A deterministic stand-in for sensor noise: a sum of incommensurate sines.
-fn wobble(t: f64, size: f64) -> f64 {
-    size * (0.6 * (2.0 * PI * 0.93 * t).sin() + 0.4 * (2.0 * PI * 1.37 * t + 0.5).sin())
+/// The trials the goldens need, simulated once per test run (fixed seeds
+/// from `magic::paper::trials()`), two at a time.
+fn simulated() -> &'static BTreeMap<&'static str, TrialResult> {
+    static TRIALS: OnceLock<BTreeMap<&'static str, TrialResult>> = OnceLock::new();
+    TRIALS.get_or_init(|| {
+        let mut keys: Vec<&str> = GOLDENS
+            .iter()
+            .flat_map(|(_, n, _)| figure_trials(*n).expect("a memo figure").iter().copied())
+            .collect();
+        keys.sort();
+        keys.dedup();
+        let defs: Vec<_> = trials()
+            .into_iter()
+            .filter(|d| keys.contains(&d.key))
+            .collect();
+        assert_eq!(defs.len(), keys.len(), "every golden's trial is defined");
+        let dir = output_dir().join("trials");
+        let results: Vec<TrialResult> = std::thread::scope(|scope| {
+            let handles: Vec<_> = defs
+                .chunks(defs.len().div_ceil(2))
+                .map(|chunk| {
+                    let dir = &dir;
+                    scope.spawn(move || {
+                        chunk
+                            .iter()
+                            .map(|d| run_trial(d, dir).unwrap_or_else(|e| panic!("{e}")))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().expect("simulation thread"))
+                .collect()
+        });
+        results.into_iter().map(|r| (r.def.key, r)).collect()
+    })
 }
 
-/// Fig. 7: vertical acceleration, gyro package, arm ω = 0.740 rad/s.
-fn fig07_vertical_acceleration(measured_scale: f64) -> Figure {
-    let omega = 0.740;
-    let t = times(120);
-    let calculated: Vec<f64> = t
-        .iter()
-        .map(|t| -ARM_RADIUS_M * omega * omega * (omega * t).cos())
-        .collect();
-    let measured: Vec<f64> = t
-        .iter()
-        .zip(&calculated)
-        .map(|(t, a)| measured_scale * (a + wobble(*t, 0.01)))
-        .collect();
-    Figure::new("Vertical acceleration, Humphrey gyro package (cf. Fig. 7)")
-        .y_label("Vertical acceleration (m/s²)")
-        .caption(
-            "Measured by the package (triangles) and calculated from the shaft encoders (curve). \
-             Arm rotation at 0.12 Hz, table yaw at 0.13 Hz. Synthetic data.",
-        )
-        .with_series(Series::line("calculated", t.clone(), calculated))
-        .with_series(Series::triangles("measured", t, measured))
-}
-
-/// Fig. 19: yaw rate on the left, accelerations (dashed) on the right.
-fn fig19_rate_and_accelerations(measured_scale: f64) -> Figure {
-    let (omega, nu, yaw_amp) = (0.758, 1.06, 22.0 * DEG);
-    let t = times(120);
-    let yaw = |t: f64| yaw_amp * (nu * t).sin();
-    let rate_deg_s: Vec<f64> = t
-        .iter()
-        .map(|t| yaw_amp * nu * (nu * t).cos() / DEG)
-        .collect();
-    let measured: Vec<f64> = t
-        .iter()
-        .zip(&rate_deg_s)
-        .map(|(t, r)| measured_scale * (r + wobble(*t, 0.4)))
-        .collect();
-    let accel = ARM_RADIUS_M * omega * omega;
-    let fore_aft: Vec<f64> = t
-        .iter()
-        .map(|t| -accel * (omega * t).sin() * yaw(*t).cos())
-        .collect();
-    let vertical: Vec<f64> = t.iter().map(|t| -accel * (omega * t).cos()).collect();
-    Figure::new("Yaw rate, Watson rate sensor, during accelerations (cf. Fig. 19)")
-        .y_label("Yaw rate (deg/s)")
-        .y_right_label("Acceleration (m/s²)")
-        .caption(
-            "Yaw rate (left scale) from the shaft encoders (solid) and the sensor (triangles); \
-             accelerations (dashed, right scale). Arm 0.12 Hz, yaw 0.17 Hz. Synthetic data.",
-        )
-        .with_series(Series::line("rate, encoders", t.clone(), rate_deg_s))
-        .with_series(Series::triangles("rate, sensor", t.clone(), measured))
-        .with_series(Series::dashed("fore-aft", t.clone(), fore_aft).on_right())
-        .with_series(
-            Series::dashed("vertical", t, vertical)
-                .on_right()
-                .with_color(magic::plot::Rgb(90, 90, 90)),
-        )
-}
-
-/// Fig. 20: spectra of yaw rate (×1000 below 0.132 Hz) and fore-aft acceleration.
-/// `rate_scale` scales the sampled rate signal, so its PSD by `rate_scale²`.
-fn fig20_spectra(rate_scale: f64) -> Figure {
-    let (omega, nu, yaw_amp) = (0.758, 1.06, 22.0 * DEG);
-    let t = times(2048);
-    let accel = ARM_RADIUS_M * omega * omega;
-    let fore_aft: Vec<f64> = t
-        .iter()
-        .map(|t| -accel * (omega * t).sin() * (yaw_amp * (nu * t).sin()).cos())
-        .collect();
-    // The rate sensor leaks well under 1/1000 of the acceleration (memo's conclusion).
-    let rate: Vec<f64> = t
-        .iter()
-        .zip(&fore_aft)
-        .map(|(t, a)| rate_scale * (yaw_amp * nu * (nu * t).cos() / DEG + 2e-4 * a))
-        .collect();
-    let rate_psd = power_spectrum(&rate, DT_S, Window::Hann)
-        .and_then(|s| s.scaled_below(0.132, 1000.0))
-        .expect("synthetic rate is finite");
-    let accel_psd = power_spectrum(&fore_aft, DT_S, Window::Hann).expect("finite");
-    Figure::new("Power spectra, Watson rate sensor trial (cf. Fig. 20)")
-        .x_label("Frequency (Hz)")
-        .x_range(0.0, 0.6)
-        .y_label("Yaw-rate PSD ((deg/s)²/Hz)")
-        .y_right_label("Fore-aft acceleration PSD ((m/s²)²/Hz)")
-        .log_y()
-        .log_y_right()
-        .caption(
-            "The rate-sensor spectrum is scaled 1000 times larger below 0.132 Hz. \
-             Hann window, 2048 samples at 3 Hz. Synthetic data.",
-        )
-        .with_series(Series::line(
-            "yaw rate (x1000 below 0.132 Hz)",
-            rate_psd.frequency_hz,
-            rate_psd.psd,
-        ))
-        .with_series(
-            Series::dashed(
-                "fore-aft acceleration",
-                accel_psd.frequency_hz,
-                accel_psd.psd,
-            )
-            .on_right(),
-        )
-}
-
-/// Fig. 24: Schaevitz inclinometer, dashed bounds of true pitch, delay bar.
-fn fig24_bounds_and_delay(measured_scale: f64) -> Figure {
-    let (arm_hz, pitch_hz, pitch_amp_deg, delay_s, gain) = (0.16, 0.11, 10.0, 0.72, 0.93);
-    let omega = 2.0 * PI * arm_hz;
-    let nu = 2.0 * PI * pitch_hz;
-    let g = 9.8062;
-    let t = times(150);
-    let expected_at = |t: f64| {
-        let fore_aft = -ARM_RADIUS_M * omega * omega * (omega * t).sin();
-        pitch_amp_deg * (nu * t).sin() + fore_aft / g / DEG
+/// Figure `number` as `magic paper` draws it, optionally with one frame of
+/// its trial scaled.
+fn figure(number: u32, scaled: Option<(i64, f64)>) -> Figure {
+    let trials = simulated();
+    let spec = match scaled {
+        None => build_figure(number, trials),
+        Some((frame, factor)) => {
+            let mut changed = trials.clone();
+            for key in figure_trials(number).unwrap() {
+                let t = changed.get_mut(key).expect("simulated");
+                let values = t.frames.get_mut(&frame).expect("the frame is kept");
+                values.iter_mut().for_each(|v| *v *= factor);
+            }
+            build_figure(number, &changed)
+        }
     };
-    let expected: Vec<f64> = t.iter().map(|t| expected_at(*t)).collect();
-    let measured: Vec<f64> = t
-        .iter()
-        .map(|t| measured_scale * gain * expected_at(t - delay_s))
-        .collect();
-    Figure::new("Pitch, Schaevitz inclinometer (cf. Fig. 24)")
-        .y_label("Pitch (deg)")
-        .caption(
-            "Measured (triangles); expected inclinometer output allowing for fore-aft \
-             acceleration (curve); dashed lines bound the true pitch; the bar is the \
-             theoretical delay of 0.72 s. Arm 0.16 Hz, pitch 0.11 Hz. Synthetic data.",
-        )
-        .with_series(Series::line("expected", t.clone(), expected))
-        .with_series(Series::triangles("measured", t, measured))
-        .with_ref_line(RefLine::labelled(pitch_amp_deg, "true pitch bounds"))
-        .with_ref_line(RefLine::new(-pitch_amp_deg))
-        .with_bar(DelayBar::new(5.0, delay_s, 14.5, "0.72 s"))
+    spec.unwrap_or_else(|e| panic!("Figure {number}: {e}"))
+        .figure
 }
 
 // ---- comparison machinery ----
@@ -223,13 +164,6 @@ fn golden_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/golden")
         .join(format!("{name}.png"))
-}
-
-fn output_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
-    target.join("golden")
 }
 
 fn render(figure: &Figure) -> RgbImage {
@@ -281,58 +215,94 @@ fn check_golden(name: &str, figure: &Figure) {
     }
 }
 
+fn check(name: &str) {
+    let (_, number, _) = GOLDENS.iter().find(|g| g.0 == name).expect("a golden");
+    check_golden(name, &figure(*number, None));
+}
+
+#[test]
+fn fig05_spectrum() {
+    check("fig05_spectrum");
+}
+
 #[test]
 fn fig07_triangles_over_curve() {
-    check_golden(
-        "fig07_triangles_over_curve",
-        &fig07_vertical_acceleration(1.0),
-    );
+    check("fig07_triangles_over_curve");
+}
+
+#[test]
+fn fig10_two_spectra() {
+    check("fig10_two_spectra");
+}
+
+#[test]
+fn fig17_dashed_overlay() {
+    check("fig17_dashed_overlay");
 }
 
 #[test]
 fn fig19_dual_axis() {
-    check_golden("fig19_dual_axis", &fig19_rate_and_accelerations(1.0));
+    check("fig19_dual_axis");
 }
 
 #[test]
 fn fig20_log_spectrum() {
-    check_golden("fig20_log_spectrum", &fig20_spectra(1.0));
+    check("fig20_log_spectrum");
 }
 
 #[test]
 fn fig24_bounds_and_delay_bar() {
-    check_golden("fig24_bounds_and_delay_bar", &fig24_bounds_and_delay(1.0));
+    check("fig24_bounds_and_delay_bar");
 }
 
-/// The thresholds must catch a 1% change in one plotted series of every kind.
+/// The thresholds must catch a 1% change in the plotted frame of every kind.
 #[test]
 fn a_one_percent_change_fails() {
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
         return;
     }
-    let cases: [(&str, Figure); 4] = [
-        (
-            "fig07_triangles_over_curve",
-            fig07_vertical_acceleration(1.01),
-        ),
-        ("fig19_dual_axis", fig19_rate_and_accelerations(1.01)),
-        ("fig20_log_spectrum", fig20_spectra(1.01)),
-        ("fig24_bounds_and_delay_bar", fig24_bounds_and_delay(1.01)),
-    ];
-    for (name, figure) in cases {
-        let outcome = compare(&load_golden(name), &render(&figure)).expect("same size");
+    for (name, number, frame) in GOLDENS {
+        let outcome = compare(
+            &load_golden(name),
+            &render(&figure(number, Some((frame, 1.01)))),
+        )
+        .expect("same size");
         eprintln!(
-            "{name} with one series x1.01: score {:.6}, {:.4}% pixels changed",
+            "{name} with frame {frame} x1.01: score {:.6}, {:.4}% pixels changed",
             outcome.score,
             100.0 * outcome.changed_fraction
         );
-        assert!(!outcome.passes(), "{name}: a 1% change was not detected");
+        assert!(
+            !outcome.passes(),
+            "{name}: a 1% change of frame {frame} was not detected"
+        );
     }
 }
 
 #[test]
-fn rendering_is_deterministic() {
-    let figure = fig19_rate_and_accelerations(1.0);
+fn simulation_and_rendering_are_deterministic() {
+    // A second, independent simulation of the same fixed-seed trial gives
+    // the same frames, and a figure renders to the same bytes twice.
+    let def = trials().into_iter().find(|d| d.key == "gyro_h").unwrap();
+    let again = run_trial(&def, &output_dir().join("trials-again")).unwrap();
+    let first = &simulated()["gyro_h"];
+    assert_eq!(again.x, first.x);
+    assert_eq!(again.frames, first.frames);
+    let figure = figure(19, None);
     assert_eq!(figure.render_png().unwrap(), figure.render_png().unwrap());
     assert_eq!(figure.render_svg().unwrap(), figure.render_svg().unwrap());
+}
+
+/// Every golden in tests/golden/ is one this file checks (none left over).
+#[test]
+fn no_stale_goldens() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    for entry in std::fs::read_dir(&dir).expect("tests/golden") {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        let stem = name.trim_end_matches(".png");
+        assert!(
+            GOLDENS.iter().any(|g| g.0 == stem),
+            "tests/golden/{name} is not used by tests/golden.rs"
+        );
+    }
 }

@@ -39,6 +39,69 @@ fn paper_writes_every_figure_and_both_reports() {
             "report.html lacks Figure {n}"
         );
     }
+    // Table 1 recovered and the §6 checks are in both reports.
+    for text in [&md, &html] {
+        assert!(text.contains("Table 1: incidental motion recovered"));
+        assert!(text.contains("MAGIC-NOTES §6"));
+    }
+    assert!(
+        report.incidental.len() >= 14,
+        "α amp/phase, β and γ on both tables"
+    );
+    let ids: Vec<&str> = report.checks.iter().map(|c| c.id).collect();
+    for id in [
+        "filter_delay_armfit",
+        "filter_delay_measured",
+        "incidental_yaw_amp",
+        "incidental_roll_amp",
+        "incidental_pitch_amp",
+        "gyro_pitch_0_2",
+        "lateral_phi_585",
+        "watson_rate_agrees",
+        "watson_rejection",
+        "watson_scale_h",
+        "watson_scale_v",
+        "inclinometer_deviation",
+        "schaevitz_eq12_13",
+        "schaevitz_memo_table",
+        "gi_equals_a",
+    ] {
+        assert!(ids.contains(&id), "§6 row {id} missing");
+    }
+    for c in &report.checks {
+        let verdict = if c.pass { "PASS" } else { "FAIL" };
+        assert!(
+            md.contains(&format!("| {verdict} |")),
+            "report.md lacks the verdict of {}",
+            c.id
+        );
+    }
+    // The rows the twin's physics guarantees: the data system is a 1 Hz
+    // 6-pole Butterworth (0.615-0.665 s below 0.7 Hz); the incidental
+    // motion is Table 1's, recoverable to far better than the memo's 0.1°;
+    // the gyro package couples 1 % of pitch into roll (φ/585); the Watson's
+    // leak is 5e-4 (deg/s)/(m/s²) and its true scale 3.18 °/s/V, on the
+    // yawing table where nothing else shares the table frequency; the
+    // Schaevitz model is the Eq. 12/13 oscillator itself.
+    for id in [
+        "filter_delay_armfit",
+        "filter_delay_measured",
+        "incidental_yaw_amp",
+        "incidental_roll_amp",
+        "incidental_pitch_amp",
+        "lateral_phi_585",
+        "watson_rate_agrees",
+        "watson_rejection",
+        "watson_scale_h",
+        "schaevitz_eq12_13",
+    ] {
+        let c = report.checks.iter().find(|c| c.id == id).unwrap();
+        assert!(
+            c.pass,
+            "§6 row {id} must pass: ours {}, memo {}",
+            c.ours, c.memo
+        );
+    }
     assert!(
         !html.contains("src=\"fig"),
         "report.html must be self-contained (data URIs only)"
@@ -106,5 +169,60 @@ fn script_plot_commands_write_files_and_name_themselves_in_errors() {
         let err = s.run_source("bad", bad).unwrap_err().to_string();
         assert!(err.contains(command), "`{bad}` gave: {err}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Table 1 recovered from the simulated gyro-package and Watson trials is
+/// within the tolerances `magic::paper::incidental_fit` justifies (0.21° on
+/// means: the package's 0.2° vertical reference; 0.01° on amplitudes: noise
+/// and table-frequency leakage; 4° on phases: the 2.2° θ-alignment offset
+/// plus noise) of what the twin was simulated with.
+#[test]
+fn table1_is_recovered_from_simulated_trials() {
+    use magic::paper::incidental_fit::{recover_table1, Part};
+    use magic::paper::{run_trial, trials};
+    use std::collections::BTreeMap;
+    let dir = std::env::temp_dir().join(format!("magic-table1-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut results = BTreeMap::new();
+    for def in trials()
+        .into_iter()
+        .filter(|d| ["gyro_h", "gyro_v", "watson_h"].contains(&d.key))
+    {
+        results.insert(def.key, run_trial(&def, &dir).expect("trial runs"));
+    }
+    let rows = recover_table1(&results).expect("fits succeed");
+    assert_eq!(
+        rows.len(),
+        2 + 6 + 6,
+        "α amp/phase; β, γ mean/amp/phase on both tables"
+    );
+    for r in &rows {
+        assert!(
+            r.within_tolerance(),
+            "{} {} ({}): recovered {:.4}°, simulated {:.4}°, error {:+.4}° > ±{}°",
+            r.angle,
+            r.part.name(),
+            r.table,
+            r.recovered_deg,
+            r.simulated_deg,
+            r.error_deg(),
+            r.part.tolerance_deg()
+        );
+    }
+    // The means carry the platform's vertical-reference error: γ's mean on
+    // the horizontal table is off by that error's pitch component (the
+    // twin records it), to within noise and the cos φ averaging (≤ 3 %).
+    let gh = &results["gyro_h"];
+    let platform = gh.record.sensor["platform_pitch_error_deg"];
+    let gamma_mean = rows
+        .iter()
+        .find(|r| r.angle == "pitch γ" && r.part == Part::Mean && r.source.starts_with("gyro_h"))
+        .unwrap();
+    assert!(
+        (gamma_mean.error_deg() + platform).abs() < 0.03 * platform.abs() + 0.005,
+        "γ mean error {:+.4}° should be −(platform pitch error {platform:.4}°)",
+        gamma_mean.error_deg()
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

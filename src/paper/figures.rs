@@ -152,53 +152,68 @@ pub struct SchaevitzRow {
     pub memo_delay_s: f64,
 }
 
-/// Gain and delay of 51 against 40 at the table frequency, by sine fits.
+/// The Schaevitz trials and the memo's gain and delay for each.
+const SCHAEVITZ_MEMO: [(&str, f64, f64); 3] = [
+    ("schinc_011", 0.93, 0.72),
+    ("schinc_021", 0.79, 0.67),
+    ("schinc_031", 0.66, 0.61),
+];
+
+/// Gain and delay of 51 against 40 at the table frequency of one Schaevitz
+/// trial, by sine fits.
+pub fn schaevitz_row(
+    trials: &BTreeMap<&'static str, TrialResult>,
+    key: &str,
+) -> Result<SchaevitzRow, String> {
+    let &(key, memo_gain, memo_delay_s) = SCHAEVITZ_MEMO
+        .iter()
+        .find(|(k, _, _)| *k == key)
+        .ok_or_else(|| format!("paper: {key} is not a Schaevitz inclinometer trial"))?;
+    let osc = schaevitz_oscillator();
+    let t = get(trials, key)?;
+    let f = t.def.table_hz;
+    let start = t.x.first().copied().unwrap_or(0.0);
+    let fit = |n: i64| {
+        fit_sine(t.require(n)?, SAMPLE_HZ, start, f)
+            .map_err(|e| format!("paper: sine fit of frame {n} of {key}: {e}"))
+    };
+    let m = fit(51)?;
+    let e = fit(40)?;
+    let w = 2.0 * std::f64::consts::PI * f;
+    let mut dphi = e.phase_rad - m.phase_rad;
+    while dphi > std::f64::consts::PI {
+        dphi -= 2.0 * std::f64::consts::PI;
+    }
+    while dphi <= -std::f64::consts::PI {
+        dphi += 2.0 * std::f64::consts::PI;
+    }
+    let regress_slope = t
+        .summary
+        .iter()
+        .find(|(k, _)| k == "gain_vs_expected")
+        .map(|(_, v)| *v);
+    Ok(SchaevitzRow {
+        key,
+        f_hz: f,
+        eq12_gain: osc.gain(f),
+        eq13_delay_s: osc.delay_s(f),
+        measured_gain: m.amplitude / e.amplitude,
+        measured_delay_s: dphi / w,
+        regress_slope,
+        memo_gain,
+        memo_delay_s,
+    })
+}
+
+/// Gain and delay of 51 against 40 at the table frequency, by sine fits,
+/// for the three Schaevitz trials (0.11, 0.21, 0.31 Hz).
 pub fn schaevitz_rows(
     trials: &BTreeMap<&'static str, TrialResult>,
 ) -> Result<Vec<SchaevitzRow>, String> {
-    let memo = [
-        ("schinc_011", 0.93, 0.72),
-        ("schinc_021", 0.79, 0.67),
-        ("schinc_031", 0.66, 0.61),
-    ];
-    let osc = schaevitz_oscillator();
-    let mut rows = Vec::new();
-    for (key, memo_gain, memo_delay_s) in memo {
-        let t = get(trials, key)?;
-        let f = t.def.table_hz;
-        let start = t.x.first().copied().unwrap_or(0.0);
-        let fit = |n: i64| {
-            fit_sine(t.frame(n), SAMPLE_HZ, start, f)
-                .map_err(|e| format!("paper: sine fit of frame {n} of {key}: {e}"))
-        };
-        let m = fit(51)?;
-        let e = fit(40)?;
-        let w = 2.0 * std::f64::consts::PI * f;
-        let mut dphi = e.phase_rad - m.phase_rad;
-        while dphi > std::f64::consts::PI {
-            dphi -= 2.0 * std::f64::consts::PI;
-        }
-        while dphi <= -std::f64::consts::PI {
-            dphi += 2.0 * std::f64::consts::PI;
-        }
-        let regress_slope = t
-            .summary
-            .iter()
-            .find(|(k, _)| k == "gain_vs_expected")
-            .map(|(_, v)| *v);
-        rows.push(SchaevitzRow {
-            key,
-            f_hz: f,
-            eq12_gain: osc.gain(f),
-            eq13_delay_s: osc.delay_s(f),
-            measured_gain: m.amplitude / e.amplitude,
-            measured_delay_s: dphi / w,
-            regress_slope,
-            memo_gain,
-            memo_delay_s,
-        });
-    }
-    Ok(rows)
+    SCHAEVITZ_MEMO
+        .iter()
+        .map(|(key, _, _)| schaevitz_row(trials, key))
+        .collect()
 }
 
 fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)>) -> FigureSpec {
@@ -241,178 +256,215 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
     spec
 }
 
-/// Builds every figure's data.
+/// The trials each figure is drawn from (what [`build_figure`] needs).
+pub fn figure_trials(number: u32) -> Result<&'static [&'static str], String> {
+    Ok(match number {
+        5 | 7..=12 => &["gyro_h"],
+        13..=17 => &["gyro_v"],
+        19 | 20 => &["watson_h"],
+        21 => &["watson_v"],
+        22 => &["humino_012"],
+        23 => &["humino_030"],
+        24 => &["schinc_011"],
+        25 => &["schinc_021"],
+        26 => &["schinc_031"],
+        27 => &["schacc_h_031"],
+        28 => &["schacc_h_020"],
+        29 => &["schacc_v_032"],
+        30 => &["schacc_v_020"],
+        _ => {
+            return Err(format!(
+                "paper: Figure {number} is not one of the memo's data plots (5, 7-17, 19-30)"
+            ))
+        }
+    })
+}
+
+/// Builds every figure's data, in figure order.
 pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<FigureSpec>, String> {
-    let mut out = Vec::new();
-    let gh = get(trials, "gyro_h")?;
-    let gv = get(trials, "gyro_v")?;
+    FIGURE_NUMBERS
+        .iter()
+        .map(|&n| build_figure(n, trials))
+        .collect()
+}
 
-    // Figure 5: spectrum of the table-angle channel.
-    let s = spectrum_of(gh, 2)?;
-    let (f, p) = psd_series(&s, 1.0);
-    out.push(FigureSpec {
-        number: 5,
-        trials: vec![gh.def.key],
-        figure: Figure::new("Figure 5")
-            .x_label("Frequency (Hz)")
-            .y_label("PSD (deg²/Hz)")
-            .log_y()
-            .with_series(Series::line("table angle φ (frame 2)", f, p))
-            .caption(format!(
-                "Power spectrum (one-sided, Hann window) of the table-angle channel, frame 2, over the whole record: one sharp peak at the table drive, {:.3} Hz. {}",
-                s.peak_frequency_hz(),
-                conditions(gh)
-            )),
-    });
-
-    out.push(compare(
-        7,
-        gh,
-        56,
-        30,
-        "Vertical specific force, gyro-stabilised package on the yawing table",
-        "Vertical specific force (m/s²)",
-    ));
-    out.push(compare(
-        8,
-        gh,
-        53,
-        27,
-        "Fore-aft acceleration, gyro package, yawing table",
-        "Fore-aft acceleration (m/s²)",
-    ));
-    out.push(compare(
-        9,
-        gh,
-        54,
-        26,
-        "Lateral acceleration, gyro package, yawing table",
-        "Lateral acceleration (m/s²)",
-    ));
-
-    // Figure 10: spectrum of lateral acceleration.
-    let sm = spectrum_of(gh, 54)?;
-    let sc = spectrum_of(gh, 26)?;
-    let (fm, pm) = psd_series(&sm, 1.0);
-    let (fc, pc) = psd_series(&sc, 1.0);
-    out.push(FigureSpec {
-        number: 10,
-        trials: vec![gh.def.key],
-        figure: Figure::new("Figure 10")
-            .x_label("Frequency (Hz)")
-            .y_label("PSD ((m/s²)²/Hz)")
-            .log_y()
-            .with_series(Series::line("measured lateral (frame 54)", fm, pm))
-            .with_series(Series::dashed("calculated lateral (frame 26)", fc, pc).with_color(GREY))
-            .caption(format!(
-                "Power spectra of lateral acceleration, gyro package on the yawing table: peaks at the arm frequency ({:.3} Hz) and at the sum and difference of arm and table frequencies ({:.3} and {:.3} Hz). {}",
-                gh.def.arm_hz,
-                gh.def.arm_hz + gh.def.table_hz,
-                (gh.def.table_hz - gh.def.arm_hz).abs(),
-                conditions(gh)
-            )),
-    });
-
-    out.push(compare(
-        11,
-        gh,
-        51,
-        28,
-        "Pitch, gyro package, yawing table",
-        "Pitch (deg)",
-    ));
-    out.push(compare(
-        12,
-        gh,
-        52,
-        29,
-        "Roll, gyro package, yawing table",
-        "Roll (deg)",
-    ));
-
-    out.push(compare(
-        13,
-        gv,
-        56,
-        30,
-        "Vertical specific force, gyro package on the pitching table",
-        "Vertical specific force (m/s²)",
-    ));
-    out.push(compare(
-        14,
-        gv,
-        53,
-        34,
-        "Fore-aft acceleration, gyro package, pitching table",
-        "Fore-aft acceleration (m/s²)",
-    ));
-    out.push(compare(
-        15,
-        gv,
-        51,
-        6,
-        "Pitch, gyro package, pitching table (calculated: φ + γ)",
-        "Pitch (deg)",
-    ));
-    out.push(compare(
-        16,
-        gv,
-        52,
-        29,
-        "Roll, gyro package, pitching table",
-        "Roll (deg)",
-    ));
-    let mut f17 = compare(
-        17,
-        gv,
-        54,
-        35,
-        "Lateral acceleration, gyro package, pitching table",
-        "Lateral acceleration (m/s²)",
-    );
-    let (x46, y46) = win(gv, 46);
-    f17.figure
-        .push_series(Series::dashed("φ/585 (frame 46)", x46, y46).with_color(GREY));
-    f17.figure.caption.push_str(" Dashed: φ/585 (frame 46), the memo's pitch-coupling overlay (1 % of pitch appearing as roll puts g·φ/585 into lateral).");
-    out.push(f17);
-
-    // Figures 19-21: the Watson rate sensor.
-    for (number, key, accel, accel_name) in [
-        (19u32, "watson_h", 27i64, "fore-aft (27)"),
-        (21, "watson_v", 34, "fore-aft (34)"),
-    ] {
-        let t = get(trials, key)?;
-        let mut spec = compare(
+/// Builds one figure's data from the trials of [`figure_trials`].
+pub fn build_figure(
+    number: u32,
+    trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    let key = figure_trials(number)?[0];
+    let t = get(trials, key)?;
+    Ok(match number {
+        // Figure 5: spectrum of the table-angle channel.
+        5 => {
+            let s = spectrum_of(t, 2)?;
+            let (f, p) = psd_series(&s, 1.0);
+            FigureSpec {
+                number,
+                trials: vec![t.def.key],
+                figure: Figure::new("Figure 5")
+                    .x_label("Frequency (Hz)")
+                    .y_label("PSD (deg²/Hz)")
+                    .log_y()
+                    .with_series(Series::line("table angle φ (frame 2)", f, p))
+                    .caption(format!(
+                        "Power spectrum (one-sided, Hann window) of the table-angle channel, frame 2, over the whole record: one sharp peak at the table drive, {:.3} Hz. {}",
+                        s.peak_frequency_hz(),
+                        conditions(t)
+                    )),
+            }
+        }
+        7 => compare(
+            number,
+            t,
+            56,
+            30,
+            "Vertical specific force, gyro-stabilised package on the yawing table",
+            "Vertical specific force (m/s²)",
+        ),
+        8 => compare(
+            number,
+            t,
+            53,
+            27,
+            "Fore-aft acceleration, gyro package, yawing table",
+            "Fore-aft acceleration (m/s²)",
+        ),
+        9 => compare(
+            number,
+            t,
+            54,
+            26,
+            "Lateral acceleration, gyro package, yawing table",
+            "Lateral acceleration (m/s²)",
+        ),
+        // Figure 10: spectrum of lateral acceleration.
+        10 => {
+            let sm = spectrum_of(t, 54)?;
+            let sc = spectrum_of(t, 26)?;
+            let (fm, pm) = psd_series(&sm, 1.0);
+            let (fc, pc) = psd_series(&sc, 1.0);
+            FigureSpec {
+                number,
+                trials: vec![t.def.key],
+                figure: Figure::new("Figure 10")
+                    .x_label("Frequency (Hz)")
+                    .y_label("PSD ((m/s²)²/Hz)")
+                    .log_y()
+                    .with_series(Series::line("measured lateral (frame 54)", fm, pm))
+                    .with_series(Series::dashed("calculated lateral (frame 26)", fc, pc).with_color(GREY))
+                    .caption(format!(
+                        "Power spectra of lateral acceleration, gyro package on the yawing table: peaks at the arm frequency ({:.3} Hz) and at the sum and difference of arm and table frequencies ({:.3} and {:.3} Hz). {}",
+                        t.def.arm_hz,
+                        t.def.arm_hz + t.def.table_hz,
+                        (t.def.table_hz - t.def.arm_hz).abs(),
+                        conditions(t)
+                    )),
+            }
+        }
+        11 => compare(
             number,
             t,
             51,
-            9,
-            "Watson angular rate against the rate from the table encoder",
-            "Rate (deg/s)",
-        );
-        let (xv, yv) = win_map(t, 30, |v| v - G);
-        let (xa, ya) = win(t, accel);
-        let fig = &mut spec.figure;
-        fig.y_right.label = "Acceleration (m/s²)".into();
-        fig.push_series(
-            Series::dashed("vertical − g (30 − g)", xv, yv)
-                .on_right()
-                .with_color(GREY),
-        );
-        fig.push_series(Series::dashed(accel_name, xa, ya).on_right());
-        fig.caption.push_str(&format!(
-            " Dashed, right scale: the accelerations the sensor sees, vertical specific force less g (frame 30 − g) and fore-aft (frame {accel}); the rate does not follow them."
-        ));
-        out.push(spec);
-        if number == 19 {
+            28,
+            "Pitch, gyro package, yawing table",
+            "Pitch (deg)",
+        ),
+        12 => compare(
+            number,
+            t,
+            52,
+            29,
+            "Roll, gyro package, yawing table",
+            "Roll (deg)",
+        ),
+        13 => compare(
+            number,
+            t,
+            56,
+            30,
+            "Vertical specific force, gyro package on the pitching table",
+            "Vertical specific force (m/s²)",
+        ),
+        14 => compare(
+            number,
+            t,
+            53,
+            34,
+            "Fore-aft acceleration, gyro package, pitching table",
+            "Fore-aft acceleration (m/s²)",
+        ),
+        15 => compare(
+            number,
+            t,
+            51,
+            6,
+            "Pitch, gyro package, pitching table (calculated: φ + γ)",
+            "Pitch (deg)",
+        ),
+        16 => compare(
+            number,
+            t,
+            52,
+            29,
+            "Roll, gyro package, pitching table",
+            "Roll (deg)",
+        ),
+        17 => {
+            let mut f17 = compare(
+                number,
+                t,
+                54,
+                35,
+                "Lateral acceleration, gyro package, pitching table",
+                "Lateral acceleration (m/s²)",
+            );
+            let (x46, y46) = win(t, 46);
+            f17.figure
+                .push_series(Series::dashed("φ/585 (frame 46)", x46, y46).with_color(GREY));
+            f17.figure.caption.push_str(" Dashed: φ/585 (frame 46), the memo's pitch-coupling overlay (1 % of pitch appearing as roll puts g·φ/585 into lateral).");
+            f17
+        }
+        // Figures 19 and 21: the Watson rate sensor, accelerations on the right.
+        19 | 21 => {
+            let (accel, accel_name) = if number == 19 {
+                (27i64, "fore-aft (27)")
+            } else {
+                (34, "fore-aft (34)")
+            };
+            let mut spec = compare(
+                number,
+                t,
+                51,
+                9,
+                "Watson angular rate against the rate from the table encoder",
+                "Rate (deg/s)",
+            );
+            let (xv, yv) = win_map(t, 30, |v| v - G);
+            let (xa, ya) = win(t, accel);
+            let fig = &mut spec.figure;
+            fig.y_right.label = "Acceleration (m/s²)".into();
+            fig.push_series(
+                Series::dashed("vertical − g (30 − g)", xv, yv)
+                    .on_right()
+                    .with_color(GREY),
+            );
+            fig.push_series(Series::dashed(accel_name, xa, ya).on_right());
+            fig.caption.push_str(&format!(
+                " Dashed, right scale: the accelerations the sensor sees, vertical specific force less g (frame 30 − g) and fore-aft (frame {accel}); the rate does not follow them."
+            ));
+            spec
+        }
+        20 => {
             let sr = spectrum_of(t, 51)?
                 .scaled_below(0.132, 1000.0)
                 .map_err(|e| format!("paper: Figure 20: {e}"))?;
             let sa = spectrum_of(t, 27)?;
             let (fr, pr) = psd_series(&sr, 1.0);
             let (fa, pa) = psd_series(&sa, 1.0);
-            out.push(FigureSpec {
-                number: 20,
+            FigureSpec {
+                number,
                 trials: vec![t.def.key],
                 figure: Figure::new("Figure 20")
                     .x_label("Frequency (Hz)")
@@ -428,54 +480,41 @@ pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<Fig
                         t.def.table_hz,
                         conditions(t)
                     )),
-            });
+            }
         }
-    }
-
-    out.push(inclinometer(
-        22,
-        get(trials, "humino_012")?,
-        "Humphrey inclinometer",
-        None,
-    ));
-    out.push(inclinometer(
-        23,
-        get(trials, "humino_030")?,
-        "Humphrey inclinometer",
-        None,
-    ));
-    let rows = schaevitz_rows(trials)?;
-    for (number, row) in [24u32, 25, 26].into_iter().zip(&rows) {
-        out.push(inclinometer(
+        22 | 23 => inclinometer(number, t, "Humphrey inclinometer", None),
+        24..=26 => {
+            let row = schaevitz_row(trials, key)?;
+            inclinometer(
+                number,
+                t,
+                "Schaevitz inclinometer",
+                Some((row.eq13_delay_s, row.memo_delay_s)),
+            )
+        }
+        27 | 28 => compare(
             number,
-            get(trials, row.key)?,
-            "Schaevitz inclinometer",
-            Some((row.eq13_delay_s, row.memo_delay_s)),
-        ));
-    }
-
-    for (number, key) in [(27u32, "schacc_h_031"), (28, "schacc_h_020")] {
-        out.push(compare(
-            number,
-            get(trials, key)?,
+            t,
             51,
             32,
             "Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table",
             "Fore-aft acceleration (m/s²)",
-        ));
-    }
-    for (number, key) in [(29u32, "schacc_v_032"), (30, "schacc_v_020")] {
-        let t = get(trials, key)?;
-        let mut spec = compare(number, t, 51, 36, "Schaevitz accelerometer, strapdown fore-aft acceleration on the pitching table (Eq. 15, dominated by g·φ)", "Fore-aft acceleration (m/s²)");
-        let (x, y) = win(t, 34);
-        let amp = t.frame(34).iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        spec.figure
-            .push_series(Series::dashed("true fore-aft (frame 34)", x, y).with_color(GREY));
-        spec.figure.caption.push_str(&format!(
-            " Dashed: the true (level-frame) fore-aft acceleration, frame 34, peak {amp:.2} m/s² (memo: 0.7 and 0.4 m/s² for Figs. 29 and 30)."
-        ));
-        out.push(spec);
-    }
-    out.sort_by_key(|s| s.number);
-    Ok(out)
+        ),
+        29 | 30 => {
+            let mut spec = compare(number, t, 51, 36, "Schaevitz accelerometer, strapdown fore-aft acceleration on the pitching table (Eq. 15, dominated by g·φ)", "Fore-aft acceleration (m/s²)");
+            let (x, y) = win(t, 34);
+            let peak = t.frame(34).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let omega = 2.0 * std::f64::consts::PI * t.def.arm_hz;
+            let centripetal = crate::rig::constants::ARM_RADIUS_M * omega * omega;
+            let memo = if number == 29 { 0.7 } else { 0.4 };
+            spec.figure
+                .push_series(Series::dashed("true fore-aft (frame 34)", x, y).with_color(GREY));
+            spec.figure.caption.push_str(&format!(
+                " Dashed: the true (level-frame) fore-aft acceleration, frame 34, peak {peak:.2} m/s². The memo gives {memo} m/s² for this figure, but at the arm frequency it states ({:.3} Hz) the fore-aft amplitude is R ω0² = {centripetal:.2} m/s², so the memo's amplitude and its stated trial conditions disagree; we keep the stated conditions.",
+                t.def.arm_hz
+            ));
+            spec
+        }
+        _ => return Err(format!("paper: no builder for Figure {number}")),
+    })
 }

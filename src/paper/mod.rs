@@ -5,10 +5,12 @@
 //! scripts leave, and `report.md` / `report.html` gather them with the
 //! scripts' summary numbers and the Schaevitz gain/delay table.
 
+pub mod checks;
 pub mod figures;
+pub mod incidental_fit;
 mod report;
 
-use crate::rig::{SensorKind, TableKind, TrialSpec};
+use crate::rig::{SensorKind, TableKind, TrialRecord, TrialSpec, TruthRow};
 use crate::script::{Session, SessionOptions};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -135,17 +137,46 @@ pub struct TrialResult {
     pub frames: BTreeMap<i64, Vec<f64>>,
     pub omega0_rad_s: f64,
     pub filter_delay_s: f64,
+    /// What the twin was simulated with (trial.toml).
+    pub record: TrialRecord,
+    /// The exact motion at each sample instant (truth.csv; sample k at k/3 s).
+    pub truth: Vec<TruthRow>,
 }
 
 impl TrialResult {
     pub fn frame(&self, n: i64) -> &[f64] {
         self.frames.get(&n).map_or(&[], |v| v.as_slice())
     }
+
+    /// A kept frame, or an error naming the trial.
+    pub fn require(&self, n: i64) -> Result<&[f64], String> {
+        match self.frames.get(&n) {
+            Some(v) if v.len() == self.x.len() => Ok(v),
+            _ => Err(format!(
+                "paper: trial {} has no frame {n} over its point range",
+                self.def.key
+            )),
+        }
+    }
+
+    /// The truth.csv row of each kept point: point p (1-based), labelled
+    /// p/3 s by the macros' `setto`, is sample p − 1, taken at (p − 1)/3 s.
+    pub fn truth_rows(&self) -> Result<Vec<&TruthRow>, String> {
+        self.x
+            .iter()
+            .map(|x| {
+                let p = (x * crate::rig::constants::SAMPLE_HZ).round() as usize;
+                p.checked_sub(1)
+                    .and_then(|k| self.truth.get(k))
+                    .ok_or_else(|| format!("paper: trial {}: no truth row for {x} s", self.def.key))
+            })
+            .collect()
+    }
 }
 
 /// Frames kept from every trial (cheap: 2048 points each).
 const KEPT_FRAMES: &[i64] = &[
-    2, 6, 9, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 51, 52, 53, 54, 56,
+    1, 2, 6, 9, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 51, 52, 53, 54, 56,
 ];
 
 /// Simulates, fits and analyses one trial.
@@ -154,8 +185,11 @@ pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, Strin
     let mut spec = TrialSpec::new(def.sensor, def.table, def.arm_hz, def.table_hz);
     spec.amplitude_deg = def.amplitude_deg;
     spec.seed = def.seed;
-    crate::rig::simulate(&spec, &dir, true)
+    let trial = crate::rig::simulate_in_memory(&spec)
         .map_err(|e| format!("paper: simulating {}: {e}", def.key))?;
+    trial
+        .write(&dir, true)
+        .map_err(|e| format!("paper: writing trial {}: {e}", def.key))?;
     let fit = crate::armfit::armfit_folder(&dir)
         .map_err(|e| format!("paper: armfit of {}: {e}", def.key))?;
     let mut session = Session::new(SessionOptions {
@@ -205,6 +239,8 @@ pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, Strin
         frames,
         omega0_rad_s: fit.omega0_rad_s,
         filter_delay_s: fit.filter_delay_s,
+        record: trial.record,
+        truth: trial.truth,
     })
 }
 
@@ -217,6 +253,10 @@ pub struct PaperReport {
     pub report_html: PathBuf,
     /// Time to render and save each figure.
     pub figure_times: Vec<Duration>,
+    /// Table 1 recovered from the simulated trials.
+    pub incidental: Vec<incidental_fit::IncidentalRow>,
+    /// MAGIC-NOTES §6, checked.
+    pub checks: Vec<checks::CheckRow>,
     pub total: Duration,
 }
 
@@ -322,7 +362,9 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
     }
 
     bar.set_message("writing reports");
-    let (md, html) = report::write(out, &specs, &images, &trials)?;
+    let incidental = incidental_fit::recover_table1(&trials)?;
+    let checks = checks::memo_checks(&trials, &incidental)?;
+    let (md, html) = report::write(out, &specs, &images, &trials, &incidental, &checks)?;
     bar.inc(1);
     bar.finish_and_clear();
     Ok(PaperReport {
@@ -330,6 +372,8 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
         report_md: md,
         report_html: html,
         figure_times,
+        incidental,
+        checks,
         total: started.elapsed(),
     })
 }

@@ -1,6 +1,8 @@
 //! report.md and the self-contained report.html.
 
+use super::checks::{verdict, CheckRow};
 use super::figures::{schaevitz_oscillator, schaevitz_rows, FigureSpec};
+use super::incidental_fit::{IncidentalRow, Part};
 use super::TrialResult;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -47,6 +49,98 @@ fn num(x: f64) -> String {
         format!("{x:.4}")
     }
 }
+
+fn md_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
+    out.push_str(&format!("| {} |\n|", header.join(" | ")));
+    out.push_str(&"---|".repeat(header.len()));
+    out.push('\n');
+    for row in rows {
+        // A `|` inside a cell would end it.
+        let cells: Vec<String> = row.iter().map(|c| c.replace('|', "\\|")).collect();
+        out.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+}
+
+fn html_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
+    out.push_str("<table><tr>");
+    for h in header {
+        out.push_str(&format!("<th>{}</th>", html_escape(h)));
+    }
+    out.push_str("</tr>\n");
+    for row in rows {
+        out.push_str("<tr>");
+        for c in row {
+            out.push_str(&format!("<td>{}</td>", html_escape(c)));
+        }
+        out.push_str("</tr>\n");
+    }
+    out.push_str("</table>\n");
+}
+
+const INCIDENTAL_NOTE: &str = "Each angle is mean + amp·sin(θ − phase) in the arm angle θ (Eq. 4), fitted by linear least squares on [1, sin θ, cos θ] (`magic::paper::incidental_fit`). Roll β and pitch γ come from the gyro package's measured pitch (frame 51) and roll (52): on either table the package sees the bracket's tilt turned by the table angle φ (frame 2), which is undone exactly before the fit. The package cannot see yaw α (a turn about the vertical leaves its vertical reference alone), so α comes from the Watson rate sensor on the yawing table: its rate less the scaled encoder rate is α̇ = ω dα/dθ; divided by ω (armfit's ω0 and Eq. 6's series, frame 22) and integrated in θ it gives α's amplitude and phase (its mean is zero by the memo's definition). Means carry the gyro package's vertical-reference error (up to 0.2°, drawn per trial by the twin), which no fit can separate from them. Phases carry the 2.2° of arm angle by which the macros' two-sample θ shift (0.667 s) exceeds the filter's delay (0.615 s at 0.12 Hz).";
+
+const CHECKS_NOTE: &str = "Every number of MAGIC-NOTES §6 beside what this pipeline measures on the simulated trials. The range in the second column is the one we test against, with the reason in the memo's wording; a FAIL is reported as found, with its likely cause in the last column.";
+
+fn incidental_rows(rows: &[IncidentalRow]) -> Vec<Vec<String>> {
+    rows.iter()
+        .map(|r| {
+            let twin = match r.part {
+                Part::Phase => format!("{:.1}°", r.simulated_deg),
+                _ => format!(
+                    "{:.4} rad = {:.3}°",
+                    r.simulated_deg.to_radians(),
+                    r.simulated_deg
+                ),
+            };
+            let digits = if r.part == Part::Phase { 1 } else { 3 };
+            vec![
+                r.angle.to_string(),
+                r.part.name().to_string(),
+                r.table.to_string(),
+                format!("{:.2}°", r.memo_deg),
+                twin,
+                format!("{:.*}°", digits, r.recovered_deg),
+                format!("{:+.*}°", digits + 1, r.error_deg()),
+                format!("±{}°", r.part.tolerance_deg()),
+                r.source.clone(),
+            ]
+        })
+        .collect()
+}
+
+const INCIDENTAL_HEADER: [&str; 9] = [
+    "angle",
+    "part",
+    "table",
+    "memo Table 1",
+    "twin (macro expt)",
+    "recovered",
+    "recovered − twin",
+    "tolerance",
+    "from",
+];
+
+fn check_rows(rows: &[CheckRow]) -> Vec<Vec<String>> {
+    rows.iter()
+        .map(|r| {
+            vec![
+                r.claim.clone(),
+                r.memo.clone(),
+                r.ours.clone(),
+                verdict(r).to_string(),
+                r.note.clone(),
+            ]
+        })
+        .collect()
+}
+
+const CHECK_HEADER: [&str; 5] = [
+    "claim",
+    "memo (range used)",
+    "ours",
+    "verdict",
+    "how measured",
+];
 
 /// A trial's key, its conditions and the script's returned values.
 type SummaryRow = (String, String, Vec<(String, f64)>);
@@ -118,7 +212,12 @@ pub fn write(
     specs: &[FigureSpec],
     images: &[Vec<u8>],
     trials: &BTreeMap<&'static str, TrialResult>,
+    incidental: &[IncidentalRow],
+    checks: &[CheckRow],
 ) -> Result<(PathBuf, PathBuf), String> {
+    let inc_rows = incidental_rows(incidental);
+    let chk_rows = check_rows(checks);
+    let passed = checks.iter().filter(|c| c.pass).count();
     let t = tables(trials)?;
 
     // Markdown.
@@ -150,6 +249,17 @@ pub fn write(
     for row in &t.schaevitz {
         md.push_str(&format!("| {} |\n", row.join(" | ")));
     }
+    md.push_str("\n## Table 1: incidental motion recovered from the simulated trials\n\n");
+    md.push_str(INCIDENTAL_NOTE);
+    md.push_str("\n\n");
+    md_table(&mut md, &INCIDENTAL_HEADER, &inc_rows);
+    md.push_str(&format!(
+        "\n## MAGIC-NOTES §6: the memo's numbers checked ({passed} of {} PASS)\n\n",
+        checks.len()
+    ));
+    md.push_str(CHECKS_NOTE);
+    md.push_str("\n\n");
+    md_table(&mut md, &CHECK_HEADER, &chk_rows);
     let md_path = out.join("report.md");
     crate::io::atomic::write(&md_path, md.as_bytes())
         .map_err(|e| format!("paper: writing report.md: {e}"))?;
@@ -197,7 +307,18 @@ pub fn write(
         }
         html.push_str("</tr>\n");
     }
-    html.push_str("</table>\n</body></html>\n");
+    html.push_str(
+        "</table>\n<h2>Table 1: incidental motion recovered from the simulated trials</h2>\n",
+    );
+    html.push_str(&format!("<p>{}</p>\n", html_escape(INCIDENTAL_NOTE)));
+    html_table(&mut html, &INCIDENTAL_HEADER, &inc_rows);
+    html.push_str(&format!(
+        "<h2>MAGIC-NOTES §6: the memo's numbers checked ({passed} of {} PASS)</h2>\n<p>{}</p>\n",
+        checks.len(),
+        html_escape(CHECKS_NOTE)
+    ));
+    html_table(&mut html, &CHECK_HEADER, &chk_rows);
+    html.push_str("</body></html>\n");
     let html_path = out.join("report.html");
     crate::io::atomic::write(&html_path, html.as_bytes())
         .map_err(|e| format!("paper: writing report.html: {e}"))?;
