@@ -189,7 +189,8 @@ fn every_table_command_is_callable_from_scripts() {
     for c in magic::script::catalog::COMMANDS {
         // Call with the table's arity and impossible arguments: a registered
         // command answers with its own complaint, an unregistered one with
-        // Rhai's "Function not found".
+        // "no command, macro or script function" (Rhai's "Function not
+        // found", as src/script/error.rs words it).
         let inside =
             &c.signature[c.signature.find('(').unwrap() + 1..c.signature.find(')').unwrap()];
         let flat: String = inside.split('[').next().unwrap().to_string()
@@ -202,7 +203,7 @@ fn every_table_command_is_callable_from_scripts() {
         let call = format!("{}({});", c.name, vec!["999"; arity].join(", "));
         if let Err(err) = s.run_source("probe.rhai", &call) {
             assert!(
-                !err.message.contains("Function not found"),
+                !err.message.contains("no command, macro or script function"),
                 "{call}: {}",
                 err.message
             );

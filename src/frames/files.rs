@@ -14,7 +14,10 @@ impl Workspace {
     pub fn readi2(&mut self, frame: i64, path: &Path) -> FrameResult<usize> {
         let command = "readi2";
         frame_number(command, frame)?;
-        let counts = io::mg2::read_i2(path).map_err(|source| FrameError::Io { command, source })?;
+        // Only the values the range can hold are read; a file that could
+        // never fit the frame-memory limit is refused from its length alone.
+        let counts = io::mg2::read_i2_prefix(path, self.max_values as u64, self.range.len())
+            .map_err(|source| FrameError::Io { command, source })?;
         if counts.is_empty() {
             return Err(FrameError::Io {
                 command,
@@ -31,8 +34,8 @@ impl Workspace {
     pub fn read(&mut self, frame: i64, path: &Path) -> FrameResult<usize> {
         let command = "read";
         frame_number(command, frame)?;
-        let values =
-            io::ascii::read_numbers(path).map_err(|source| FrameError::Io { command, source })?;
+        let values = io::ascii::read_numbers_capped(path, self.max_text_bytes())
+            .map_err(|source| FrameError::Io { command, source })?;
         self.place(command, frame, &values)
     }
 
@@ -41,7 +44,7 @@ impl Workspace {
     pub fn readcsv(&mut self, frame: i64, path: &Path, column: &CsvColumn) -> FrameResult<usize> {
         let command = "readcsv";
         frame_number(command, frame)?;
-        let values = io::csv::read_column(path, column)
+        let values = io::csv::read_column_capped(path, column, self.max_text_bytes())
             .map_err(|source| FrameError::Io { command, source })?;
         self.place(command, frame, &values)
     }
@@ -102,6 +105,11 @@ impl Workspace {
         Ok(io::csv::Table { header, rows })
     }
 
+    /// The longest text file a reader accepts under the frame-memory limit.
+    fn max_text_bytes(&self) -> u64 {
+        (self.max_values as u64).saturating_mul(io::TEXT_BYTES_PER_VALUE)
+    }
+
     fn place(&mut self, command: &'static str, frame: i64, values: &[f64]) -> FrameResult<usize> {
         let n = values.len().min(self.range.len());
         let mut data = vec![0.0; self.range.first - 1];
@@ -151,6 +159,35 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("is empty"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn readers_refuse_files_too_large_for_the_frame_memory_limit() {
+        let dir = std::env::temp_dir().join(format!("frames-huge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut ws = Workspace::new();
+        ws.set_max_values(1000);
+        ws.point(1, 10).unwrap();
+        let mg2 = dir.join("a.mg2");
+        io::mg2::write_i2(&mg2, &[7; 1001]).unwrap();
+        let err = ws.readi2(1, &mg2).unwrap_err().to_string();
+        assert!(
+            err.contains("holds 1001 values, more than the 1000"),
+            "{err}"
+        );
+        io::mg2::write_i2(&mg2, &[7; 1000]).unwrap();
+        assert_eq!(ws.readi2(1, &mg2).unwrap(), 10);
+        let text = dir.join("t");
+        std::fs::write(&text, " ".repeat(64_001) + "1").unwrap();
+        let err = ws.read(2, &text).unwrap_err().to_string();
+        assert!(
+            err.contains("holds 64002 bytes, more than the 64000"),
+            "{err}"
+        );
+        let err = ws.readcsv(2, &text, &CsvColumn::Number(1)).unwrap_err();
+        assert!(err.to_string().contains("64002 bytes"), "{err}");
+        assert!(ws.frame(2).is_none());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

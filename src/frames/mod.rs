@@ -136,9 +136,10 @@ pub enum FrameError {
         command: &'static str,
         source: IoError,
     },
-    #[error("{command}: frames would hold {needed} values in all, more than the limit of {limit}")]
+    #[error("{command}: writing frame {frame} would make the frames hold {needed} values in all, more than the frame-memory limit of {limit}")]
     MemoryLimit {
         command: &'static str,
+        frame: usize,
         needed: usize,
         limit: usize,
     },
@@ -270,7 +271,7 @@ impl Workspace {
             });
         }
         let old = self.frames[n].as_ref().map_or(0, |f| f.values.len());
-        self.check_memory(command, values.len(), old)?;
+        self.check_memory(command, n, values.len(), old)?;
         self.frames[n] = Some(Frame {
             values,
             x_axis: self.x_axis,
@@ -299,6 +300,7 @@ impl Workspace {
     fn check_memory(
         &self,
         command: &'static str,
+        frame: usize,
         new_len: usize,
         old_len: usize,
     ) -> FrameResult<()> {
@@ -307,6 +309,7 @@ impl Workspace {
         if needed > self.max_values {
             return Err(FrameError::MemoryLimit {
                 command,
+                frame,
                 needed,
                 limit: self.max_values,
             });
@@ -337,7 +340,7 @@ impl Workspace {
         let range = self.range;
         let old_len = self.frames[dest].as_ref().map_or(0, |f| f.values.len());
         if old_len < range.last {
-            self.check_memory(command, range.last, old_len)?;
+            self.check_memory(command, dest, range.last, old_len)?;
         }
         let x_axis = self.x_axis;
         let frame = self.frames[dest].get_or_insert_with(|| Frame {
@@ -406,5 +409,36 @@ pub(crate) fn finite(command: &'static str, what: &'static str, value: f64) -> F
             what,
             value,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_memory_limit_names_the_frame_and_leaves_it_alone() {
+        let mut ws = Workspace::new();
+        ws.set_max_values(10);
+        ws.set_frame("test", 1, vec![1.0; 6]).unwrap();
+        ws.point(1, 6).unwrap();
+        let err = ws.move_frame(1, 2).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                FrameError::MemoryLimit {
+                    frame: 2,
+                    needed: 12,
+                    limit: 10,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("writing frame 2"), "{err}");
+        assert!(ws.frame(2).is_none());
+        // Replacing a frame counts only the difference.
+        ws.set_frame("test", 1, vec![2.0; 10]).unwrap();
+        assert!(ws.set_frame("test", 3, vec![0.0]).is_err());
     }
 }

@@ -6,7 +6,17 @@ use std::path::Path;
 
 /// Reads every number in an ASCII file; refuses text and non-finite values.
 pub fn read_numbers(path: &Path) -> Result<Vec<f64>, IoError> {
-    let text = std::fs::read_to_string(path).map_err(|e| IoError::read(path, e))?;
+    read_numbers_capped(path, u64::MAX)
+}
+
+/// As [`read_numbers`], refusing unread a file longer than `max_bytes`.
+pub fn read_numbers_capped(path: &Path, max_bytes: u64) -> Result<Vec<f64>, IoError> {
+    let bytes = super::read_bounded(path, max_bytes)?;
+    parse_numbers(path, &super::utf8_text(path, bytes)?)
+}
+
+/// Parses the numbers of an ASCII file's text; `path` names it in errors.
+pub fn parse_numbers(path: &Path, text: &str) -> Result<Vec<f64>, IoError> {
     let mut values = Vec::new();
     for (index, line) in text.lines().enumerate() {
         for word in line

@@ -36,10 +36,25 @@ fn csv_error(path: &Path, message: impl Into<String>) -> IoError {
 /// Reads one column of a CSV file with a header row. Empty cells, text,
 /// NaN and infinities are errors naming the line.
 pub fn read_column(path: &Path, column: &CsvColumn) -> Result<Vec<f64>, IoError> {
-    let file = std::fs::File::open(path).map_err(|e| IoError::read(path, e))?;
+    read_column_capped(path, column, u64::MAX)
+}
+
+/// As [`read_column`], refusing unread a file longer than `max_bytes`.
+pub fn read_column_capped(
+    path: &Path,
+    column: &CsvColumn,
+    max_bytes: u64,
+) -> Result<Vec<f64>, IoError> {
+    let bytes = super::read_bounded(path, max_bytes)?;
+    parse_column(path, &bytes, column)
+}
+
+/// Parses one column of CSV bytes with a header row; `path` names it in
+/// errors.
+pub fn parse_column(path: &Path, bytes: &[u8], column: &CsvColumn) -> Result<Vec<f64>, IoError> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_reader(file);
+        .from_reader(bytes);
     let header = reader
         .headers()
         .map_err(|e| csv_error(path, e.to_string()))?

@@ -6,7 +6,37 @@ use std::path::Path;
 
 /// Reads every value of an `.mg2` file.
 pub fn read_i2(path: &Path) -> Result<Vec<i16>, IoError> {
-    let bytes = std::fs::read(path).map_err(|e| IoError::read(path, e))?;
+    read_i2_prefix(path, u64::MAX, usize::MAX)
+}
+
+/// Reads the first `take` values of an `.mg2` file, after checking from its
+/// length alone that it is a whole number of values and holds at most
+/// `max_values`: a huge file is refused without being read, and only the
+/// values wanted are ever in memory.
+pub fn read_i2_prefix(path: &Path, max_values: u64, take: usize) -> Result<Vec<i16>, IoError> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| IoError::read(path, e))?;
+    let len = file.metadata().map_err(|e| IoError::read(path, e))?.len();
+    if len % 2 != 0 {
+        return Err(IoError::OddLength {
+            path: path.to_path_buf(),
+            len,
+        });
+    }
+    if len / 2 > max_values {
+        return Err(IoError::TooLarge {
+            path: path.to_path_buf(),
+            found: len / 2,
+            limit: max_values,
+            unit: "values",
+        });
+    }
+    let wanted = (len / 2).min(take as u64);
+    let mut bytes = Vec::with_capacity(wanted as usize * 2);
+    file.take(wanted * 2)
+        .read_to_end(&mut bytes)
+        .map_err(|e| IoError::read(path, e))?;
+    // A file that shrank while being read: its end is no longer whole values.
     if bytes.len() % 2 != 0 {
         return Err(IoError::OddLength {
             path: path.to_path_buf(),
@@ -58,6 +88,42 @@ mod tests {
             read_i2(&path),
             Err(IoError::OddLength { len: 3, .. })
         ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn prefix_reads_refuse_huge_files_unread_and_take_only_what_is_wanted() {
+        let dir = std::env::temp_dir().join(format!("mg2-prefix-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("x.mg2");
+        write_i2(&path, &[1, 2, 3, 4]).unwrap();
+        assert_eq!(read_i2_prefix(&path, 4, 2).unwrap(), [1, 2]);
+        assert_eq!(read_i2_prefix(&path, 4, 99).unwrap(), [1, 2, 3, 4]);
+        let err = read_i2_prefix(&path, 3, 2).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                IoError::TooLarge {
+                    found: 4,
+                    limit: 3,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        // A sparse 8 GiB file: refused from its length, in no time and memory.
+        let huge = dir.join("huge.mg2");
+        std::fs::File::create(&huge)
+            .unwrap()
+            .set_len(1 << 33)
+            .unwrap();
+        let err = read_i2_prefix(&huge, 1 << 20, 2048)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("holds 4294967296 values, more than the 1048576"),
+            "{err}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

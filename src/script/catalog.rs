@@ -50,7 +50,16 @@ pub struct Command {
 }
 
 fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
-    args::fail::<()>(e.to_string()).unwrap_err()
+    // The frame-memory limit is the user's to raise: name its option.
+    let hint = match &e {
+        FrameError::MemoryLimit { .. }
+        | FrameError::Io {
+            source: crate::io::IoError::TooLarge { .. },
+            ..
+        } => " (--max-frame-values)",
+        _ => "",
+    };
+    args::fail::<()>(format!("{e}{hint}")).unwrap_err()
 }
 
 /// Registers `name(S, c, D)`-shaped commands: frame, scalar, frame.

@@ -104,6 +104,7 @@ fn walk(
                 EvalAltResult::ErrorStackOverflow(_) => {
                     "script stopped: calls nested deeper than the call-depth limit (--max-call-depth): unbounded recursion?".into()
                 }
+                EvalAltResult::ErrorFunctionNotFound(signature, _) => not_found(signature),
                 EvalAltResult::ErrorDataTooLarge(what, _) => {
                     format!("script stopped: {what} exceeds its size limit (--max-string, --max-array)")
                 }
@@ -119,6 +120,16 @@ fn walk(
             (message, locate(origin, err.position()))
         }
     }
+}
+
+/// A call of no known command, macro or function: say which name, with what
+/// arguments, and where the names are listed.
+fn not_found(signature: &str) -> String {
+    let (name, arguments) = signature.split_once(' ').unwrap_or((signature, "()"));
+    format!(
+        "no command, macro or script function `{name}` takes the arguments {arguments}: \
+         `magic help` lists the commands, `magic macros` the macros"
+    )
 }
 
 fn locate(file: &str, pos: Position) -> Option<Location> {
@@ -150,10 +161,21 @@ fn build(
             ));
         }
     }
-    for (what, from) in trace.iter().rev() {
+    // A runaway recursion repeats one call many times: print it once, counted.
+    let mut calls = trace.iter().rev().peekable();
+    while let Some(call) = calls.next() {
+        let mut times = 1;
+        while calls.peek() == Some(&call) {
+            calls.next();
+            times += 1;
+        }
+        let (what, from) = call;
         match from {
             Some(loc) => rendered.push_str(&format!("\n  = in {what}, called at {loc}")),
             None => rendered.push_str(&format!("\n  = in {what}")),
+        }
+        if times > 1 {
+            rendered.push_str(&format!(" ({times} times)"));
         }
     }
     ScriptError {
@@ -161,5 +183,52 @@ fn build(
         location,
         trace,
         rendered,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(line: usize) -> Option<Location> {
+        Some(Location {
+            file: "m.rhai".into(),
+            line,
+            column: 1,
+        })
+    }
+
+    #[test]
+    fn repeated_calls_are_printed_once_and_counted() {
+        let trace = vec![
+            ("macro rec".to_string(), at(3)),
+            ("macro rec".to_string(), at(3)),
+            ("macro rec".to_string(), at(3)),
+            ("macro rec".to_string(), at(1)),
+        ];
+        let e = build("boom".into(), at(3), trace, &HashMap::new());
+        let lines: Vec<&str> = e.rendered.lines().collect();
+        assert_eq!(
+            lines,
+            [
+                "error: boom",
+                "  --> m.rhai:3:1",
+                "  = in macro rec, called at m.rhai:1:1",
+                "  = in macro rec, called at m.rhai:3:1 (3 times)",
+            ]
+        );
+        assert_eq!(e.trace.len(), 4, "the structured trace keeps every call");
+    }
+
+    #[test]
+    fn an_unknown_name_is_named_with_its_arguments() {
+        let m = not_found("accx (i64, f64)");
+        assert!(
+            m.starts_with(
+                "no command, macro or script function `accx` takes the arguments (i64, f64)"
+            ),
+            "{m}"
+        );
+        assert!(m.contains("magic macros"), "{m}");
     }
 }

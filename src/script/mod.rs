@@ -29,12 +29,20 @@ use std::time::{Duration, Instant};
 /// The memo's value of g, m/s² (macro `accs`: `g = 9.8062`).
 pub const G: f64 = 9.8062;
 
+/// The highest call-depth limit a session accepts. Each level of a Rhai
+/// call costs several kilobytes of native stack (about 5 KB at the dev
+/// profile: 800 levels fit the main thread's 8 MiB, 1600 overflow it); a
+/// deeper limit would let a runaway recursion abort the process with a stack
+/// overflow before the limit could stop it cleanly.
+pub const MAX_CALL_DEPTH: usize = 256;
+
 /// Resource limits for one session; each has a CLI override.
 #[derive(Debug, Clone)]
 pub struct Limits {
     /// Rhai operations per script or macro run (`--max-operations`).
     pub max_operations: u64,
-    /// Depth of nested function calls (`--max-call-depth`).
+    /// Depth of nested function and macro calls together
+    /// (`--max-call-depth`), at most [`MAX_CALL_DEPTH`].
     pub max_call_levels: usize,
     /// Depth of nested macro calls.
     pub max_macro_depth: usize,
@@ -90,6 +98,10 @@ pub struct Shared {
     pub(crate) sandbox: Sandbox,
     macros: RefCell<HashMap<String, Rc<AST>>>,
     macro_depth: Cell<usize>,
+    /// Rhai call levels of the macro calls now running, outermost first
+    /// summed: each macro runs its own evaluation, whose levels start again
+    /// at 0, so this carries the depth of the callers into it.
+    outer_call_levels: Cell<usize>,
     run_started: Cell<Instant>,
 }
 
@@ -114,6 +126,12 @@ pub struct Session {
 impl Session {
     /// Builds the engine, registers the commands, loads and compiles macros.
     pub fn new(options: SessionOptions) -> Result<Session, ScriptError> {
+        if options.limits.max_call_levels > MAX_CALL_DEPTH {
+            return Err(ScriptError::plain(format!(
+                "the call-depth limit (--max-call-depth) is {}, more than the {MAX_CALL_DEPTH} the native stack safely allows",
+                options.limits.max_call_levels
+            )));
+        }
         let mut macro_dirs = options.macro_dirs.clone();
         macro_dirs.extend(macros::env_dirs());
         let macro_defs = macros::load(&macro_dirs).map_err(ScriptError::plain)?;
@@ -130,6 +148,7 @@ impl Session {
             ),
             macros: RefCell::new(HashMap::new()),
             macro_depth: Cell::new(0),
+            outer_call_levels: Cell::new(0),
             run_started: Cell::new(Instant::now()),
         });
 
@@ -146,13 +165,12 @@ impl Session {
                     def.origin, def.name
                 )));
             }
-            register_macro_call(&mut engine, &shared, def, options.limits.max_macro_depth)
-                .map_err(|e| {
-                    ScriptError::plain(format!(
-                        "{}: cannot define macro `{}`: {e}",
-                        def.origin, def.name
-                    ))
-                })?;
+            register_macro_call(&mut engine, &shared, def, &options.limits).map_err(|e| {
+                ScriptError::plain(format!(
+                    "{}: cannot define macro `{}`: {e}",
+                    def.origin, def.name
+                ))
+            })?;
         }
         // Compile only after every macro's call syntax is known: macros call macros.
         for def in &macro_defs {
@@ -252,6 +270,7 @@ impl Session {
     pub fn run_ast(&mut self, ast: &AST) -> Result<Dynamic, ScriptError> {
         self.shared.run_started.set(Instant::now());
         self.shared.macro_depth.set(0);
+        self.shared.outer_call_levels.set(0);
         let label = ast.source().unwrap_or("<script>").to_string();
         self.engine
             .eval_ast_with_scope::<Dynamic>(&mut self.scope, ast)
@@ -301,8 +320,12 @@ fn register_macro_call(
     engine: &mut Engine,
     shared: &Rc<Shared>,
     def: &MacroDef,
-    max_depth: usize,
+    limits: &Limits,
 ) -> Result<(), String> {
+    let depths = Depths {
+        macros: limits.max_macro_depth,
+        calls: limits.max_call_levels,
+    };
     let mut symbols: Vec<String> = vec![def.name.clone()];
     if def.params.is_empty() {
         // `watson()` parses as the macro name followed by the unit value `()`.
@@ -342,12 +365,19 @@ fn register_macro_call(
                     values.clear();
                 }
                 run_macro(
-                    context, &shared, &name, &origin, &params, values, position, max_depth,
+                    context, &shared, &name, &origin, &params, values, position, depths,
                 )
             },
         )
         .map_err(|e| e.to_string())?;
     Ok(())
+}
+
+/// How deep macro calls may nest, and macro and function calls together.
+#[derive(Clone, Copy)]
+struct Depths {
+    macros: usize,
+    calls: usize,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -359,7 +389,7 @@ fn run_macro(
     params: &[String],
     values: Vec<Dynamic>,
     position: Position,
-    max_depth: usize,
+    depths: Depths,
 ) -> Result<Dynamic, Box<EvalAltResult>> {
     let ast = shared
         .macros
@@ -368,14 +398,33 @@ fn run_macro(
         .cloned()
         .expect("every registered macro is compiled");
     let depth = shared.macro_depth.get();
-    if depth >= max_depth {
+    if depth >= depths.macros {
         return Err(Box::new(EvalAltResult::ErrorRuntime(
-            format!("macro {name}: macros nested more than {max_depth} deep (runaway recursion?)")
-                .into(),
+            format!(
+                "macro {name}: macros nested more than {} deep (runaway recursion?)",
+                depths.macros
+            )
+            .into(),
+            position,
+        )));
+    }
+    // A function calling a macro calling the function: each evaluation
+    // counts its own levels from 0, so add the callers' levels here, else the
+    // two limits multiply and the native stack overflows first.
+    let outer = shared.outer_call_levels.get();
+    let levels = outer + context.call_level();
+    if levels >= depths.calls {
+        return Err(Box::new(EvalAltResult::ErrorRuntime(
+            format!(
+                "macro {name}: macro and function calls nested more than {} deep (--max-call-depth): unbounded recursion?",
+                depths.calls
+            )
+            .into(),
             position,
         )));
     }
     shared.macro_depth.set(depth + 1);
+    shared.outer_call_levels.set(levels + 1);
     let engine = context.engine();
     let scope = context.scope_mut();
     let base = scope.len();
@@ -384,6 +433,7 @@ fn run_macro(
     }
     let result = engine.eval_ast_with_scope::<Dynamic>(scope, &ast);
     shared.macro_depth.set(depth);
+    shared.outer_call_levels.set(outer);
 
     // Keep what the macro defined (MAGIC globals); drop its parameters.
     let created: Vec<(String, bool, Dynamic)> = scope
@@ -416,4 +466,55 @@ fn run_macro(
             position,
         ))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_call_depth_limit_the_stack_cannot_hold_is_refused() {
+        let mut options = SessionOptions::default();
+        options.limits.max_call_levels = MAX_CALL_DEPTH + 1;
+        let err = Session::new(options).err().expect("refused");
+        assert!(err.message.contains("--max-call-depth"), "{}", err.message);
+        let mut options = SessionOptions::default();
+        options.limits.max_call_levels = MAX_CALL_DEPTH;
+        assert!(Session::new(options).is_ok());
+    }
+
+    #[test]
+    fn a_function_and_a_macro_calling_each_other_stop_at_the_call_depth() {
+        // Before the macro call counted its callers' levels, each macro level
+        // allowed a fresh 64 function levels and this overflowed the stack.
+        let dir = std::env::temp_dir().join(format!("script-mutual-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("pingpong.rhai"),
+            "// macro pingpong n\n// recursion through a function\n\
+             fn bounce(k, m) { if k > 0 { bounce(k - 1, m) } else { pingpong(m + 1) } }\n\
+             bounce(20, n);\n",
+        )
+        .unwrap();
+        let macro_dir = dir.clone();
+        // The binary's main thread has 8 MiB; give the test the same.
+        let message = std::thread::Builder::new()
+            .stack_size(8 << 20)
+            .spawn(move || {
+                let mut s = Session::new(SessionOptions {
+                    macro_dirs: vec![macro_dir],
+                    ..SessionOptions::default()
+                })
+                .unwrap();
+                s.run_source("t.rhai", "pingpong(1);").unwrap_err().message
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert!(
+            message.contains("nested more than 64 deep (--max-call-depth)"),
+            "{message}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
