@@ -133,39 +133,8 @@ fn a_script_error_names_file_line_and_column() {
     );
 }
 
-#[test]
-fn a_missing_data_file_is_named() {
-    let dir = temp_dir("missing");
-    let out = magic()
-        .args(["run", "examples/watson.rhai", "--data"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("readi2: cannot read"), "{stderr}");
-    assert!(stderr.contains("phi.mg2"), "{stderr}");
-    assert!(
-        stderr.contains("in macro watson, called at examples/watson.rhai:"),
-        "{stderr}"
-    );
-}
-
-#[test]
-fn an_odd_length_file_is_refused() {
-    let dir = temp_dir("odd");
-    std::fs::write(dir.join("phi.mg2"), [1u8, 2, 3]).unwrap();
-    let out = magic()
-        .args(["run", "examples/watson.rhai", "--data"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        stderr.contains("is 3 bytes long, not a whole number of 2-byte values"),
-        "{stderr}"
-    );
-}
+// A missing data file and an odd-length one, read through the watson
+// macro, are now in tests/bad_input.rs with the rest of the bad input.
 
 #[test]
 fn help_lists_every_command_and_docs_are_in_step() {

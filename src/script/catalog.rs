@@ -206,7 +206,9 @@ pub static COMMANDS: &[Command] = &[
         rules: "At most as many values as the point range holds are read, placed from its first \
                 point; the frame is replaced and ends at the last value read, so \
                 `examine(F).n` counts them. A file whose length is odd, or that is empty, is an \
-                error. Relative names resolve in the data folder.",
+                error, and so is one holding more values than the frame-memory limit \
+                (`--max-frame-values`), refused from its length before it is read. Relative \
+                names resolve in the data folder.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -227,7 +229,8 @@ pub static COMMANDS: &[Command] = &[
         group: Group::Files,
         summary: "read ASCII numbers (acoeff, bcoeff, limfr, freq) into frame F",
         rules: "Numbers separated by spaces, commas or newlines; text, NaN and infinities are \
-                errors naming the line. Placed as by `readi2`.",
+                errors naming the line. Placed as by `readi2`. A file longer than 64 bytes per \
+                value the frame-memory limit allows is refused before it is read.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -248,7 +251,8 @@ pub static COMMANDS: &[Command] = &[
         group: Group::Files,
         summary: "read one CSV column (header name or 1-based number) into frame F",
         rules: "The first row is the header. Empty cells, text, NaN and infinities are errors \
-                naming the line. Placed as by `readi2`.",
+                naming the line. Placed as by `readi2`; refused unread when longer than 64 bytes \
+                per value the frame-memory limit allows, as `read`.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
