@@ -6,6 +6,7 @@ pub mod armfit;
 pub mod cli;
 pub mod dsp;
 pub mod frames;
+pub mod fuzzing;
 pub mod io;
 pub mod paper;
 pub mod plot;
