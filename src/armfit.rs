@@ -132,14 +132,19 @@ pub fn armfit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
 /// As [`armfit_folder`] but writes nothing.
 pub fn fit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
     let limfr = dir.join("limfr");
-    let limit = ascii::read_numbers(&limfr)?[0];
+    // Scripts call this on their data folder: read no file whole that could
+    // not be a trial (a frame holds at most MAX_POINTS values).
+    let limit = ascii::read_numbers_capped(&limfr, MAX_TEXT_BYTES)?[0];
     if !(limit.is_finite() && limit > 0.0) {
         return Err(ArmfitError::BadLimit { path: limfr, limit });
     }
     let roti = dir.join("roti.mg2");
-    let counts = mg2::read_i2(&roti)?;
+    let counts = mg2::read_i2_prefix(&roti, crate::frames::MAX_POINTS as u64, usize::MAX)?;
     fit_counts(&counts, limit, &roti)
 }
+
+/// The longest `limfr` armfit reads: one number needs a few bytes.
+const MAX_TEXT_BYTES: u64 = 1 << 16;
 
 /// The fit itself, on arm-encoder counts (θ = 360 − 360·D/limit); `source`
 /// names the data in errors.
@@ -293,4 +298,25 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
             mean_omega / (2.0 * PI),
         ),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_huge_roti_file_is_refused_unread() {
+        let dir = std::env::temp_dir().join(format!("armfit-huge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("limfr"), "4092\n").unwrap();
+        // A sparse 4 GiB roti.mg2: before, read whole (4 GiB, then 2^31 counts).
+        let roti = std::fs::File::create(dir.join("roti.mg2")).unwrap();
+        roti.set_len(1 << 32).unwrap();
+        let err = fit_folder(&dir).unwrap_err().to_string();
+        assert!(
+            err.contains("roti.mg2' holds 2147483648 values, more than the limit of 16777216"),
+            "{err}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -158,8 +158,14 @@ fn fails(rig: &Rig, script: &str, extra: &[&str], expect: Expect) -> String {
     stderr
 }
 
+/// Runs `magic run` under a 1 GiB address-space limit (`ulimit -v`): no
+/// bad input may make it allocate more, and an allocation past the limit
+/// aborts the run, which the checks above then catch.
 fn magic_run(rig: &Rig, script: &Path, extra: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 1048576 && exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_magic"))
         .arg("run")
         .arg(script)
         .arg("--data")
@@ -231,43 +237,40 @@ fn a_huge_sparse_mg2_file_is_refused_from_its_length() {
     // 256 MiB of zeros that take no disk: 2^27 values, past the default
     // frame-memory limit of 2^26. Reading it whole would need 256 MiB for
     // the bytes, as much again for the counts and 1 GiB for the values (the
-    // old reader did, and succeeded); under a 512 MiB address-space limit
-    // that dies with an allocation failure, so this also proves the reader
-    // refuses it unread.
-    let huge = rig.data().join("huge.mg2");
-    std::fs::File::create(&huge)
+    // old reader did, and succeeded); under the 1 GiB address-space limit
+    // every run here has, that dies with an allocation failure, so this also
+    // proves the reader refuses it unread.
+    std::fs::File::create(rig.data().join("huge.mg2"))
         .unwrap()
         .set_len(1 << 28)
         .unwrap();
-    let script = rig.root.join("case.rhai");
-    std::fs::write(&script, "point(1, 2048);\nreadi2(1, \"huge.mg2\");\n").unwrap();
-    let before = snapshot(&rig.data());
-    let out = Command::new("sh")
-        .arg("-c")
-        .arg("ulimit -v 524288 && exec \"$0\" \"$@\"")
-        .arg(env!("CARGO_BIN_EXE_magic"))
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(rig.data())
-        .arg("--out")
-        .arg(rig.root.join("out"))
-        .stdin(Stdio::null())
-        .output()
+    fails(
+        &rig,
+        "point(1, 2048);\nreadi2(1, \"huge.mg2\");\n",
+        &[],
+        Expect {
+            says: &["readi2: ", "huge.mg2' holds 134217728 values, more than the limit of 67108864 (the frame-memory limit, --max-frame-values)"],
+            at: at(2, 1),
+        },
+    );
+    // armfit() from a script reads roti.mg2 itself: the same refusal, at
+    // the frames' largest point number.
+    std::fs::File::create(rig.data().join("roti.mg2"))
+        .unwrap()
+        .set_len(1 << 28)
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(
-        stderr.contains(
-            "huge.mg2' holds 134217728 values, more than the 67108864 the frame-memory limit allows (--max-frame-values)"
-        ),
-        "{stderr}"
+    fails(
+        &rig,
+        "let fit = armfit();\n",
+        &[],
+        Expect {
+            says: &[
+                "armfit: ",
+                "roti.mg2' holds 134217728 values, more than the limit of 16777216",
+            ],
+            at: at(1, 11),
+        },
     );
-    assert!(
-        stderr.contains(&format!("--> {}:2:1", script.display())),
-        "{stderr}"
-    );
-    assert_eq!(snapshot(&rig.data()), before);
 }
 
 #[test]
@@ -281,8 +284,7 @@ fn an_mg2_file_over_a_lowered_frame_memory_limit_is_refused() {
         Expect {
             says: &[
                 "readi2: ",
-                "long.mg2' holds 2001 values, more than the 2000",
-                "(--max-frame-values)",
+                "long.mg2' holds 2001 values, more than the limit of 2000 (the frame-memory limit, --max-frame-values)",
             ],
             at: at(2, 1),
         },

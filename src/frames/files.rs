@@ -173,7 +173,7 @@ mod tests {
         io::mg2::write_i2(&mg2, &[7; 1001]).unwrap();
         let err = ws.readi2(1, &mg2).unwrap_err().to_string();
         assert!(
-            err.contains("holds 1001 values, more than the 1000"),
+            err.contains("holds 1001 values, more than the limit of 1000"),
             "{err}"
         );
         io::mg2::write_i2(&mg2, &[7; 1000]).unwrap();
@@ -182,7 +182,7 @@ mod tests {
         std::fs::write(&text, " ".repeat(64_001) + "1").unwrap();
         let err = ws.read(2, &text).unwrap_err().to_string();
         assert!(
-            err.contains("holds 64002 bytes, more than the 64000"),
+            err.contains("holds 64002 bytes, more than the limit of 64000"),
             "{err}"
         );
         let err = ws.readcsv(2, &text, &CsvColumn::Number(1)).unwrap_err();

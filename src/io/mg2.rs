@@ -121,7 +121,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            err.contains("holds 4294967296 values, more than the 1048576"),
+            err.contains("holds 4294967296 values, more than the limit of 1048576"),
             "{err}"
         );
         std::fs::remove_dir_all(&dir).unwrap();

@@ -43,7 +43,7 @@ pub enum IoError {
     },
     #[error("'{path}': {message}")]
     Csv { path: PathBuf, message: String },
-    #[error("'{path}' holds {found} {unit}, more than the {limit} the frame-memory limit allows")]
+    #[error("'{path}' holds {found} {unit}, more than the limit of {limit}")]
     TooLarge {
         path: PathBuf,
         found: u64,

@@ -52,11 +52,15 @@ pub struct Command {
 fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
     // The frame-memory limit is the user's to raise: name its option.
     let hint = match &e {
-        FrameError::MemoryLimit { .. }
-        | FrameError::Io {
+        FrameError::MemoryLimit { .. } => " (--max-frame-values)",
+        FrameError::Io {
+            source: crate::io::IoError::TooLarge { unit, .. },
+            ..
+        } if *unit == "values" => " (the frame-memory limit, --max-frame-values)",
+        FrameError::Io {
             source: crate::io::IoError::TooLarge { .. },
             ..
-        } => " (--max-frame-values)",
+        } => " (64 bytes for each value the frame-memory limit allows, --max-frame-values)",
         _ => "",
     };
     args::fail::<()>(format!("{e}{hint}")).unwrap_err()
