@@ -700,6 +700,27 @@ fn a_missing_macro_is_named() {
 }
 
 #[test]
+fn a_macro_called_after_a_dot_is_a_syntax_error() {
+    // Found by `cargo fuzz run run_script`: Rhai's parser panicked
+    // (unreachable!, "invalid dot expression") on these.
+    let rig = Rig::new("dotted-macro");
+    for (script, at_) in [
+        ("let x = 1;\nx.accs(1).y;\n", (2, 2)),
+        ("m(1,n.expt(0,r).l", (1, 6)),
+    ] {
+        fails(
+            &rig,
+            script,
+            &[],
+            Expect {
+                says: &["syntax error: macro `"],
+                at: Some(at_),
+            },
+        );
+    }
+}
+
+#[test]
 fn a_missing_data_file_is_named() {
     let rig = Rig::new("no-file");
     fails(

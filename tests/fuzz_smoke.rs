@@ -261,6 +261,8 @@ fn script_campaign() {
         "expt(1, 0);\nreadrig();\nwatson();\n",
         "let a = armfit();\na.omega0\n",
         "point(1, 64); readi2(1, \"rate.mg2\"); writei2(1, \"r.mg2\"); unwrapfr(1, 2, 360); flyback(1, 3);",
+        // What cargo-fuzz found: a macro after a dot panicked Rhai's parser.
+        include_str!("../fuzz/seeds/run_script/crash-dotted-macro-minimised"),
     ]
     .iter()
     .map(|s| s.as_bytes().to_vec())

@@ -61,6 +61,27 @@ impl ScriptError {
         build(message, locate(file, err.1), Vec::new(), sources)
     }
 
+    /// A syntax error found by our own checks, at a place in `file`.
+    pub(crate) fn syntax_at(
+        message: String,
+        file: &str,
+        line: usize,
+        column: usize,
+        sources: &HashMap<String, String>,
+    ) -> Self {
+        let location = Some(Location {
+            file: file.to_string(),
+            line,
+            column,
+        });
+        build(
+            format!("syntax error: {message}"),
+            location,
+            Vec::new(),
+            sources,
+        )
+    }
+
     pub(crate) fn from_eval(
         err: &EvalAltResult,
         file: &str,

@@ -175,6 +175,7 @@ impl Session {
         // Compile only after every macro's call syntax is known: macros call macros.
         for def in &macro_defs {
             sources.insert(def.origin.clone(), def.text.clone());
+            refuse_dotted_macro(&def.origin, &def.text, &macro_defs, &sources)?;
             let mut ast = engine
                 .compile(&def.text)
                 .map_err(|e| ScriptError::from_parse(&e, &def.origin, &sources))?;
@@ -250,6 +251,7 @@ impl Session {
     /// Compiles a script, naming it `label` in errors.
     pub fn compile(&mut self, label: &str, text: &str) -> Result<AST, ScriptError> {
         self.sources.insert(label.to_string(), text.to_string());
+        refuse_dotted_macro(label, text, &self.macro_defs, &self.sources)?;
         let mut ast = self
             .engine
             .compile(text)
@@ -288,6 +290,125 @@ impl Session {
         let ast = self.compile_file(path)?;
         self.run_ast(&ast)
     }
+}
+
+/// Rhai 1.27's parser panics (`unreachable!`: "invalid dot expression") on
+/// a macro call written after a `.` and followed by another `.` or `[`, as
+/// in `x.accs(1).y` (found by fuzzing). No such script is valid anyway, so
+/// refuse any `.` before a macro name with a clear error before Rhai parses.
+fn refuse_dotted_macro(
+    label: &str,
+    text: &str,
+    macros: &[MacroDef],
+    sources: &HashMap<String, String>,
+) -> Result<(), ScriptError> {
+    match find_dotted_macro(text, |name| macros.iter().any(|m| m.name == name)) {
+        None => Ok(()),
+        Some((line, column, name)) => Err(ScriptError::syntax_at(
+            format!(
+                "macro `{name}` cannot follow a `.`: a macro call is a statement of its own, `{name}(…);`"
+            ),
+            label,
+            line,
+            column,
+            sources,
+        )),
+    }
+}
+
+/// The line and column (1-based, in characters) of the first `.` or `?.`
+/// that is followed by a macro name, outside strings and comments; `..`
+/// ranges are not dots.
+fn find_dotted_macro(
+    text: &str,
+    is_macro: impl Fn(&str) -> bool,
+) -> Option<(usize, usize, String)> {
+    let chars: Vec<char> = text.chars().collect();
+    // (line, column) of every character, for the report.
+    let mut places = Vec::with_capacity(chars.len());
+    let (mut line, mut column) = (1, 1);
+    for &c in &chars {
+        places.push((line, column));
+        if c == '\n' {
+            line += 1;
+            column = 1;
+        } else {
+            column += 1;
+        }
+    }
+    // Skips a comment starting at `i`, returning the index after it.
+    let skip_comment = |i: usize| -> Option<usize> {
+        match (chars.get(i), chars.get(i + 1)) {
+            (Some('/'), Some('/')) => Some(
+                (i..chars.len())
+                    .find(|&j| chars[j] == '\n')
+                    .unwrap_or(chars.len()),
+            ),
+            (Some('/'), Some('*')) => {
+                let (mut j, mut depth) = (i + 2, 1);
+                while j < chars.len() && depth > 0 {
+                    if chars[j] == '/' && chars.get(j + 1) == Some(&'*') {
+                        depth += 1;
+                        j += 1;
+                    } else if chars[j] == '*' && chars.get(j + 1) == Some(&'/') {
+                        depth -= 1;
+                        j += 1;
+                    }
+                    j += 1;
+                }
+                Some(j)
+            }
+            _ => None,
+        }
+    };
+    let mut i = 0;
+    while i < chars.len() {
+        if let Some(next) = skip_comment(i) {
+            i = next;
+            continue;
+        }
+        match chars[i] {
+            quote @ ('"' | '`' | '\'') => {
+                i += 1;
+                while i < chars.len() && chars[i] != quote {
+                    if chars[i] == '\\' && quote != '`' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+                i += 1;
+            }
+            '.' if chars.get(i + 1) == Some(&'.') => i += 2,
+            '.' => {
+                let dot = i;
+                let mut j = i + 1;
+                loop {
+                    if let Some(next) = skip_comment(j) {
+                        j = next;
+                    } else if chars.get(j).is_some_and(|c| c.is_whitespace()) {
+                        j += 1;
+                    } else {
+                        break;
+                    }
+                }
+                let start = j;
+                while chars
+                    .get(j)
+                    .is_some_and(|c| c.is_alphanumeric() || *c == '_')
+                {
+                    j += 1;
+                }
+                let word: String = chars[start..j].iter().collect();
+                if !word.is_empty() && is_macro(&word) {
+                    let (line, column) = places[dot];
+                    return Some((line, column, word));
+                }
+                i = dot + 1;
+            }
+            _ => i += 1,
+        }
+    }
+    None
 }
 
 fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
@@ -471,6 +592,57 @@ fn run_macro(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_macro_after_a_dot_is_found_outside_strings_and_comments() {
+        let is_macro = |name: &str| name == "accs" || name == "expt";
+        for (text, at) in [
+            ("x.accs(1).y;", (1, 2)),
+            ("1.accs(1)[0];", (1, 2)),
+            ("let x = 1;\nx?.accs(1).y;", (2, 3)),
+            ("x . /* c */ accs(1).y;", (1, 3)),
+            ("m(1,n.expt(0,r).l", (1, 6)), // the fuzzer's input, minimised
+            ("x.\n  expt(0, 1)[0];", (1, 2)),
+        ] {
+            let found = find_dotted_macro(text, is_macro);
+            assert_eq!(found.map(|(l, c, _)| (l, c)), Some(at), "{text}");
+        }
+        for text in [
+            "1..accs(1);",
+            "1..=accs(1);",
+            "\"x.accs(1).y\";",
+            "`x.accs`;",
+            "// x.accs(1).y",
+            "/* x. /* accs */ accs(1).y */",
+            "x.accsy(1);",
+            "let v = 1.5; a.b.c;",
+            "accs(1); expt(0, 1);",
+        ] {
+            assert_eq!(find_dotted_macro(text, is_macro), None, "{text}");
+        }
+    }
+
+    #[test]
+    fn a_macro_after_a_dot_is_a_syntax_error_not_a_parser_panic() {
+        let mut s = Session::new(SessionOptions::default()).unwrap();
+        let err = s
+            .run_source("t.rhai", "let x = 1;\nx.accs(1).y;\n")
+            .unwrap_err();
+        assert_eq!(
+            err.location,
+            Some(Location {
+                file: "t.rhai".into(),
+                line: 2,
+                column: 2
+            })
+        );
+        assert!(
+            err.message
+                .starts_with("syntax error: macro `accs` cannot follow a `.`"),
+            "{}",
+            err.message
+        );
+    }
 
     #[test]
     fn a_call_depth_limit_the_stack_cannot_hold_is_refused() {
