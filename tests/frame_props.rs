@@ -399,10 +399,31 @@ proptest! {
 
 // ---- the readers ------------------------------------------------------------
 
-fn temp_file(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-props-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+/// A file in the temporary folder, removed when dropped (also when a
+/// property fails and returns early).
+struct TempFile(std::path::PathBuf);
+
+impl std::ops::Deref for TempFile {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::path::Path> for TempFile {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+fn temp_file(name: &str) -> TempFile {
+    TempFile(std::env::temp_dir().join(format!("magic-props-{}-{name}", std::process::id())))
 }
 
 /// Finite floats of every magnitude, subnormals included.
