@@ -7,6 +7,7 @@ pub mod batch;
 pub mod cli;
 pub mod dsp;
 pub mod frames;
+pub mod fuzzing;
 pub mod io;
 pub mod paper;
 pub mod plot;

@@ -61,6 +61,27 @@ impl ScriptError {
         build(message, locate(file, err.1), Vec::new(), sources)
     }
 
+    /// A syntax error found by our own checks, at a place in `file`.
+    pub(crate) fn syntax_at(
+        message: String,
+        file: &str,
+        line: usize,
+        column: usize,
+        sources: &HashMap<String, String>,
+    ) -> Self {
+        let location = Some(Location {
+            file: file.to_string(),
+            line,
+            column,
+        });
+        build(
+            format!("syntax error: {message}"),
+            location,
+            Vec::new(),
+            sources,
+        )
+    }
+
     pub(crate) fn from_eval(
         err: &EvalAltResult,
         file: &str,
@@ -144,7 +165,7 @@ fn unknown_function(signature: &str) -> String {
     near.sort_by(|a, b| b.0.total_cmp(&a.0));
     near.dedup_by(|a, b| a.1 == b.1);
     let mut message = format!(
-        "no command, macro or function `{name}` taking ({types}); `magic help` lists the commands, `magic macros` the macros"
+        "no command, macro or script function `{name}` takes the arguments ({types}): `magic help` lists the commands, `magic macros` the macros"
     );
     if !near.is_empty() {
         let names: Vec<String> = near.iter().take(2).map(|(_, n)| format!("`{n}`")).collect();
@@ -182,10 +203,21 @@ fn build(
             ));
         }
     }
-    for (what, from) in trace.iter().rev() {
+    // A runaway recursion repeats one call many times: print it once, counted.
+    let mut calls = trace.iter().rev().peekable();
+    while let Some(call) = calls.next() {
+        let mut times = 1;
+        while calls.peek() == Some(&call) {
+            calls.next();
+            times += 1;
+        }
+        let (what, from) = call;
         match from {
             Some(loc) => rendered.push_str(&format!("\n  = in {what}, called at {loc}")),
             None => rendered.push_str(&format!("\n  = in {what}")),
+        }
+        if times > 1 {
+            rendered.push_str(&format!(" ({times} times)"));
         }
     }
     ScriptError {
@@ -193,5 +225,57 @@ fn build(
         location,
         trace,
         rendered,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(line: usize) -> Option<Location> {
+        Some(Location {
+            file: "m.rhai".into(),
+            line,
+            column: 1,
+        })
+    }
+
+    #[test]
+    fn repeated_calls_are_printed_once_and_counted() {
+        let trace = vec![
+            ("macro rec".to_string(), at(3)),
+            ("macro rec".to_string(), at(3)),
+            ("macro rec".to_string(), at(3)),
+            ("macro rec".to_string(), at(1)),
+        ];
+        let e = build("boom".into(), at(3), trace, &HashMap::new());
+        let lines: Vec<&str> = e.rendered.lines().collect();
+        assert_eq!(
+            lines,
+            [
+                "error: boom",
+                "  --> m.rhai:3:1",
+                "  = in macro rec, called at m.rhai:1:1",
+                "  = in macro rec, called at m.rhai:3:1 (3 times)",
+            ]
+        );
+        assert_eq!(e.trace.len(), 4, "the structured trace keeps every call");
+    }
+
+    #[test]
+    fn an_unknown_name_is_named_with_its_arguments() {
+        let m = unknown_function("accx (i64, f64)");
+        assert!(
+            m.starts_with(
+                "no command, macro or script function `accx` takes the arguments (i64, f64)"
+            ),
+            "{m}"
+        );
+        assert!(m.contains("magic macros"), "{m}");
+        let m = unknown_function("examin (i64)");
+        assert!(m.ends_with("(did you mean `examine`?)"), "{m}");
+        // A known command called with the wrong arguments shows its signature.
+        let m = unknown_function("addc (i64, i64)");
+        assert_eq!(m, "`addc` cannot take (i64, i64); it is addc(S, c, D)");
     }
 }

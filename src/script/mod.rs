@@ -29,12 +29,20 @@ use std::time::{Duration, Instant};
 /// The memo's value of g, m/s² (macro `accs`: `g = 9.8062`).
 pub const G: f64 = 9.8062;
 
+/// The highest call-depth limit a session accepts. Each level of a Rhai
+/// call costs several kilobytes of native stack (about 5 KB at the dev
+/// profile: 800 levels fit the main thread's 8 MiB, 1600 overflow it); a
+/// deeper limit would let a runaway recursion abort the process with a stack
+/// overflow before the limit could stop it cleanly.
+pub const MAX_CALL_DEPTH: usize = 256;
+
 /// Resource limits for one session; each has a CLI override.
 #[derive(Debug, Clone)]
 pub struct Limits {
     /// Rhai operations per script or macro run (`--max-operations`).
     pub max_operations: u64,
-    /// Depth of nested function calls (`--max-call-depth`).
+    /// Depth of nested function and macro calls together
+    /// (`--max-call-depth`), at most [`MAX_CALL_DEPTH`].
     pub max_call_levels: usize,
     /// Depth of nested macro calls.
     pub max_macro_depth: usize,
@@ -90,6 +98,10 @@ pub struct Shared {
     pub(crate) sandbox: RefCell<Sandbox>,
     macros: RefCell<HashMap<String, Rc<AST>>>,
     macro_depth: Cell<usize>,
+    /// Rhai call levels of the macro calls now running, outermost first
+    /// summed: each macro runs its own evaluation, whose levels start again
+    /// at 0, so this carries the depth of the callers into it.
+    outer_call_levels: Cell<usize>,
     run_started: Cell<Instant>,
 }
 
@@ -114,6 +126,12 @@ pub struct Session {
 impl Session {
     /// Builds the engine, registers the commands, loads and compiles macros.
     pub fn new(options: SessionOptions) -> Result<Session, ScriptError> {
+        if options.limits.max_call_levels > MAX_CALL_DEPTH {
+            return Err(ScriptError::plain(format!(
+                "the call-depth limit (--max-call-depth) is {}, more than the {MAX_CALL_DEPTH} the native stack safely allows",
+                options.limits.max_call_levels
+            )));
+        }
         let mut macro_dirs = options.macro_dirs.clone();
         macro_dirs.extend(macros::env_dirs());
         let macro_defs = macros::load(&macro_dirs).map_err(ScriptError::plain)?;
@@ -130,6 +148,7 @@ impl Session {
             )),
             macros: RefCell::new(HashMap::new()),
             macro_depth: Cell::new(0),
+            outer_call_levels: Cell::new(0),
             run_started: Cell::new(Instant::now()),
         });
 
@@ -146,17 +165,17 @@ impl Session {
                     def.origin, def.name
                 )));
             }
-            register_macro_call(&mut engine, &shared, def, options.limits.max_macro_depth)
-                .map_err(|e| {
-                    ScriptError::plain(format!(
-                        "{}: cannot define macro `{}`: {e}",
-                        def.origin, def.name
-                    ))
-                })?;
+            register_macro_call(&mut engine, &shared, def, &options.limits).map_err(|e| {
+                ScriptError::plain(format!(
+                    "{}: cannot define macro `{}`: {e}",
+                    def.origin, def.name
+                ))
+            })?;
         }
         // Compile only after every macro's call syntax is known: macros call macros.
         for def in &macro_defs {
             sources.insert(def.origin.clone(), def.text.clone());
+            refuse_dotted_macro(&def.origin, &def.text, &macro_defs, &sources)?;
             let mut ast = engine
                 .compile(&def.text)
                 .map_err(|e| ScriptError::from_parse(&e, &def.origin, &sources))?;
@@ -240,6 +259,7 @@ impl Session {
     /// Compiles a script, naming it `label` in errors.
     pub fn compile(&mut self, label: &str, text: &str) -> Result<AST, ScriptError> {
         self.sources.insert(label.to_string(), text.to_string());
+        refuse_dotted_macro(label, text, &self.macro_defs, &self.sources)?;
         let mut ast = self
             .engine
             .compile(text)
@@ -260,6 +280,7 @@ impl Session {
     pub fn run_ast(&mut self, ast: &AST) -> Result<Dynamic, ScriptError> {
         self.shared.run_started.set(Instant::now());
         self.shared.macro_depth.set(0);
+        self.shared.outer_call_levels.set(0);
         let label = ast.source().unwrap_or("<script>").to_string();
         self.engine
             .eval_ast_with_scope::<Dynamic>(&mut self.scope, ast)
@@ -309,6 +330,125 @@ pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
     Ok((name, dynamic))
 }
 
+/// Rhai 1.27's parser panics (`unreachable!`: "invalid dot expression") on
+/// a macro call written after a `.` and followed by another `.` or `[`, as
+/// in `x.accs(1).y` (found by fuzzing). No such script is valid anyway, so
+/// refuse any `.` before a macro name with a clear error before Rhai parses.
+fn refuse_dotted_macro(
+    label: &str,
+    text: &str,
+    macros: &[MacroDef],
+    sources: &HashMap<String, String>,
+) -> Result<(), ScriptError> {
+    match find_dotted_macro(text, |name| macros.iter().any(|m| m.name == name)) {
+        None => Ok(()),
+        Some((line, column, name)) => Err(ScriptError::syntax_at(
+            format!(
+                "macro `{name}` cannot follow a `.`: a macro call is a statement of its own, `{name}(…);`"
+            ),
+            label,
+            line,
+            column,
+            sources,
+        )),
+    }
+}
+
+/// The line and column (1-based, in characters) of the first `.` or `?.`
+/// that is followed by a macro name, outside strings and comments; `..`
+/// ranges are not dots.
+fn find_dotted_macro(
+    text: &str,
+    is_macro: impl Fn(&str) -> bool,
+) -> Option<(usize, usize, String)> {
+    let chars: Vec<char> = text.chars().collect();
+    // (line, column) of every character, for the report.
+    let mut places = Vec::with_capacity(chars.len());
+    let (mut line, mut column) = (1, 1);
+    for &c in &chars {
+        places.push((line, column));
+        if c == '\n' {
+            line += 1;
+            column = 1;
+        } else {
+            column += 1;
+        }
+    }
+    // Skips a comment starting at `i`, returning the index after it.
+    let skip_comment = |i: usize| -> Option<usize> {
+        match (chars.get(i), chars.get(i + 1)) {
+            (Some('/'), Some('/')) => Some(
+                (i..chars.len())
+                    .find(|&j| chars[j] == '\n')
+                    .unwrap_or(chars.len()),
+            ),
+            (Some('/'), Some('*')) => {
+                let (mut j, mut depth) = (i + 2, 1);
+                while j < chars.len() && depth > 0 {
+                    if chars[j] == '/' && chars.get(j + 1) == Some(&'*') {
+                        depth += 1;
+                        j += 1;
+                    } else if chars[j] == '*' && chars.get(j + 1) == Some(&'/') {
+                        depth -= 1;
+                        j += 1;
+                    }
+                    j += 1;
+                }
+                Some(j)
+            }
+            _ => None,
+        }
+    };
+    let mut i = 0;
+    while i < chars.len() {
+        if let Some(next) = skip_comment(i) {
+            i = next;
+            continue;
+        }
+        match chars[i] {
+            quote @ ('"' | '`' | '\'') => {
+                i += 1;
+                while i < chars.len() && chars[i] != quote {
+                    if chars[i] == '\\' && quote != '`' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+                i += 1;
+            }
+            '.' if chars.get(i + 1) == Some(&'.') => i += 2,
+            '.' => {
+                let dot = i;
+                let mut j = i + 1;
+                loop {
+                    if let Some(next) = skip_comment(j) {
+                        j = next;
+                    } else if chars.get(j).is_some_and(|c| c.is_whitespace()) {
+                        j += 1;
+                    } else {
+                        break;
+                    }
+                }
+                let start = j;
+                while chars
+                    .get(j)
+                    .is_some_and(|c| c.is_alphanumeric() || *c == '_')
+                {
+                    j += 1;
+                }
+                let word: String = chars[start..j].iter().collect();
+                if !word.is_empty() && is_macro(&word) {
+                    let (line, column) = places[dot];
+                    return Some((line, column, word));
+                }
+                i = dot + 1;
+            }
+            _ => i += 1,
+        }
+    }
+    None
+}
+
 fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
     engine.set_max_operations(limits.max_operations);
     engine.set_max_call_levels(limits.max_call_levels);
@@ -339,8 +479,12 @@ fn register_macro_call(
     engine: &mut Engine,
     shared: &Rc<Shared>,
     def: &MacroDef,
-    max_depth: usize,
+    limits: &Limits,
 ) -> Result<(), String> {
+    let depths = Depths {
+        macros: limits.max_macro_depth,
+        calls: limits.max_call_levels,
+    };
     let mut symbols: Vec<String> = vec![def.name.clone()];
     if def.params.is_empty() {
         // `watson()` parses as the macro name followed by the unit value `()`.
@@ -380,12 +524,19 @@ fn register_macro_call(
                     values.clear();
                 }
                 run_macro(
-                    context, &shared, &name, &origin, &params, values, position, max_depth,
+                    context, &shared, &name, &origin, &params, values, position, depths,
                 )
             },
         )
         .map_err(|e| e.to_string())?;
     Ok(())
+}
+
+/// How deep macro calls may nest, and macro and function calls together.
+#[derive(Clone, Copy)]
+struct Depths {
+    macros: usize,
+    calls: usize,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -397,7 +548,7 @@ fn run_macro(
     params: &[String],
     values: Vec<Dynamic>,
     position: Position,
-    max_depth: usize,
+    depths: Depths,
 ) -> Result<Dynamic, Box<EvalAltResult>> {
     let ast = shared
         .macros
@@ -406,14 +557,33 @@ fn run_macro(
         .cloned()
         .expect("every registered macro is compiled");
     let depth = shared.macro_depth.get();
-    if depth >= max_depth {
+    if depth >= depths.macros {
         return Err(Box::new(EvalAltResult::ErrorRuntime(
-            format!("macro {name}: macros nested more than {max_depth} deep (runaway recursion?)")
-                .into(),
+            format!(
+                "macro {name}: macros nested more than {} deep (runaway recursion?)",
+                depths.macros
+            )
+            .into(),
+            position,
+        )));
+    }
+    // A function calling a macro calling the function: each evaluation
+    // counts its own levels from 0, so add the callers' levels here, else the
+    // two limits multiply and the native stack overflows first.
+    let outer = shared.outer_call_levels.get();
+    let levels = outer + context.call_level();
+    if levels >= depths.calls {
+        return Err(Box::new(EvalAltResult::ErrorRuntime(
+            format!(
+                "macro {name}: macro and function calls nested more than {} deep (--max-call-depth): unbounded recursion?",
+                depths.calls
+            )
+            .into(),
             position,
         )));
     }
     shared.macro_depth.set(depth + 1);
+    shared.outer_call_levels.set(levels + 1);
     let engine = context.engine();
     let scope = context.scope_mut();
     let base = scope.len();
@@ -422,6 +592,7 @@ fn run_macro(
     }
     let result = engine.eval_ast_with_scope::<Dynamic>(scope, &ast);
     shared.macro_depth.set(depth);
+    shared.outer_call_levels.set(outer);
 
     // Keep what the macro defined (MAGIC globals); drop its parameters.
     let created: Vec<(String, bool, Dynamic)> = scope
@@ -454,4 +625,106 @@ fn run_macro(
             position,
         ))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_macro_after_a_dot_is_found_outside_strings_and_comments() {
+        let is_macro = |name: &str| name == "accs" || name == "expt";
+        for (text, at) in [
+            ("x.accs(1).y;", (1, 2)),
+            ("1.accs(1)[0];", (1, 2)),
+            ("let x = 1;\nx?.accs(1).y;", (2, 3)),
+            ("x . /* c */ accs(1).y;", (1, 3)),
+            ("m(1,n.expt(0,r).l", (1, 6)), // the fuzzer's input, minimised
+            ("x.\n  expt(0, 1)[0];", (1, 2)),
+        ] {
+            let found = find_dotted_macro(text, is_macro);
+            assert_eq!(found.map(|(l, c, _)| (l, c)), Some(at), "{text}");
+        }
+        for text in [
+            "1..accs(1);",
+            "1..=accs(1);",
+            "\"x.accs(1).y\";",
+            "`x.accs`;",
+            "// x.accs(1).y",
+            "/* x. /* accs */ accs(1).y */",
+            "x.accsy(1);",
+            "let v = 1.5; a.b.c;",
+            "accs(1); expt(0, 1);",
+        ] {
+            assert_eq!(find_dotted_macro(text, is_macro), None, "{text}");
+        }
+    }
+
+    #[test]
+    fn a_macro_after_a_dot_is_a_syntax_error_not_a_parser_panic() {
+        let mut s = Session::new(SessionOptions::default()).unwrap();
+        let err = s
+            .run_source("t.rhai", "let x = 1;\nx.accs(1).y;\n")
+            .unwrap_err();
+        assert_eq!(
+            err.location,
+            Some(Location {
+                file: "t.rhai".into(),
+                line: 2,
+                column: 2
+            })
+        );
+        assert!(
+            err.message
+                .starts_with("syntax error: macro `accs` cannot follow a `.`"),
+            "{}",
+            err.message
+        );
+    }
+
+    #[test]
+    fn a_call_depth_limit_the_stack_cannot_hold_is_refused() {
+        let mut options = SessionOptions::default();
+        options.limits.max_call_levels = MAX_CALL_DEPTH + 1;
+        let err = Session::new(options).err().expect("refused");
+        assert!(err.message.contains("--max-call-depth"), "{}", err.message);
+        let mut options = SessionOptions::default();
+        options.limits.max_call_levels = MAX_CALL_DEPTH;
+        assert!(Session::new(options).is_ok());
+    }
+
+    #[test]
+    fn a_function_and_a_macro_calling_each_other_stop_at_the_call_depth() {
+        // Before the macro call counted its callers' levels, each macro level
+        // allowed a fresh 64 function levels and this overflowed the stack.
+        let dir = std::env::temp_dir().join(format!("script-mutual-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("pingpong.rhai"),
+            "// macro pingpong n\n// recursion through a function\n\
+             fn bounce(k, m) { if k > 0 { bounce(k - 1, m) } else { pingpong(m + 1) } }\n\
+             bounce(20, n);\n",
+        )
+        .unwrap();
+        let macro_dir = dir.clone();
+        // The binary's main thread has 8 MiB; give the test the same.
+        let message = std::thread::Builder::new()
+            .stack_size(8 << 20)
+            .spawn(move || {
+                let mut s = Session::new(SessionOptions {
+                    macro_dirs: vec![macro_dir],
+                    ..SessionOptions::default()
+                })
+                .unwrap();
+                s.run_source("t.rhai", "pingpong(1);").unwrap_err().message
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert!(
+            message.contains("nested more than 64 deep (--max-call-depth)"),
+            "{message}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
