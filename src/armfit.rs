@@ -235,8 +235,11 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
         }
         times[r] = i as f64 / SAMPLE_HZ;
     }
-    let normal = design.tr_mul(&design);
-    let rhs = design.tr_mul(&times);
+    // `transpose() *` goes through nalgebra's blocked gemm; `tr_mul` would
+    // take one dot product per entry and is several times slower here.
+    let design_t = design.transpose();
+    let normal = &design_t * &design;
+    let rhs = &design_t * &times;
     let coef = normal
         .cholesky()
         .ok_or(ArmfitError::Singular { path: path.clone() })?
