@@ -8,6 +8,9 @@ point(1, 2048);
 readi2(2, "phi.mg2");
 let num = examine(2).n;
 num = num - 1;          // the memo drops the last point
+if num < 10 {
+    throw `humino: phi.mg2 holds ${num + 1} samples, too few to analyse (at least 11 are needed)`;
+}
 point(1, num);
 // Table pitch in degrees, bow up: phi = 362.54 - counts/46.346 from the
 // encoder regression, and pitch = 336.60 - phi = counts/46.346 - 25.94.

@@ -11,6 +11,9 @@ point(1, 2048);
 readi2(2, "phi.mg2");
 let num = examine(2).n;
 num = num - 1;          // the memo drops the last point
+if num < 10 {
+    throw `readrig: phi.mg2 holds ${num + 1} samples, too few to analyse (at least 11 are needed)`;
+}
 point(1, num);
 // Yaw in degrees, bow to starboard positive: the regression of the encoder
 // gave counts = 16803.56 - 46.346 phi, and 334.93 deg (1280.9 counts) was

@@ -7,6 +7,9 @@ point(1, 2048);
 readi2(2, "phi.mg2");
 let num = examine(2).n;
 num = num - 1;          // the memo drops the last point
+if num < 10 {
+    throw `schacc: phi.mg2 holds ${num + 1} samples, too few to analyse (at least 11 are needed)`;
+}
 point(1, num);
 // Table pitch or yaw in degrees: 336.65 - phi = counts/46.346 - 25.91.
 multc(2, 1 / 46.346, 2);

@@ -7,6 +7,9 @@ point(1, 2048);
 readi2(2, "phi.mg2");
 let num = examine(2).n;
 num = num - 1;          // the memo drops the last point
+if num < 10 {
+    throw `watson: phi.mg2 holds ${num + 1} samples, too few to analyse (at least 11 are needed)`;
+}
 point(1, num);
 // Table yaw in degrees, bow to starboard positive: counts = 16803.56 - 46.346 phi
 // from the encoder regression, and 1280.9 counts is the centre for yaw.

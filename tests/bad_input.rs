@@ -232,6 +232,26 @@ fn an_odd_length_mg2_file_is_refused_through_a_macro() {
 }
 
 #[test]
+fn a_recording_too_short_to_analyse_is_named_by_the_sensor_macro() {
+    // Four samples (8 bytes) of table angle: the macro stops before
+    // `point(1, num)` would complain about a range it did not choose.
+    let rig = Rig::new("short");
+    rig.file("phi.mg2", [1u8, 0, 2, 0, 3, 0, 4, 0]);
+    fails(
+        &rig,
+        "expt(1, 0);\nwatson();\n",
+        &[],
+        Expect {
+            says: &[
+                "watson: phi.mg2 holds 4 samples, too few to analyse",
+                "in macro watson, called at",
+            ],
+            at: None,
+        },
+    );
+}
+
+#[test]
 fn a_huge_sparse_mg2_file_is_refused_from_its_length() {
     let rig = Rig::new("huge");
     // 256 MiB of zeros that take no disk: 2^27 values, past the default

@@ -104,7 +104,81 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
             true,
         )?);
     }
+    check_names_are_not_variables(&found)?;
     Ok(found)
+}
+
+/// A macro's name becomes call syntax in every script, so a macro named like
+/// a variable another macro uses (`a`, `thetafr`) would break that macro with
+/// a baffling syntax error. Refuse it at load time, naming both places.
+fn check_names_are_not_variables(defs: &[MacroDef]) -> Result<(), String> {
+    for other in defs {
+        let words = words_not_called(&other.text);
+        for def in defs {
+            if let Some(line) = words.get(def.name.as_str()) {
+                return Err(format!(
+                    "{}: a macro cannot be named `{}`: macro `{}` uses `{}` as a variable ({}:{line}); rename the macro",
+                    def.origin, def.name, other.name, def.name, other.origin
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Identifiers in `text` not followed by `(` (variables, parameters), with
+/// the first line each appears on; comments, strings and `.field` names are
+/// skipped.
+fn words_not_called(text: &str) -> std::collections::HashMap<&str, usize> {
+    let mut words = std::collections::HashMap::new();
+    let bytes = text.as_bytes();
+    let (mut i, mut line) = (0, 1);
+    while i < bytes.len() {
+        let c = bytes[i];
+        match c {
+            b'\n' => line += 1,
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                i += 2;
+                while i + 1 < bytes.len() && !(bytes[i] == b'*' && bytes[i + 1] == b'/') {
+                    line += usize::from(bytes[i] == b'\n');
+                    i += 1;
+                }
+                i += 2;
+                continue;
+            }
+            b'"' | b'`' | b'\'' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != c {
+                    line += usize::from(bytes[i] == b'\n');
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            _ if c.is_ascii_alphabetic() || c == b'_' => {
+                let start = i;
+                while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
+                    i += 1;
+                }
+                let after_dot = start > 0 && bytes[start - 1] == b'.';
+                let mut j = i;
+                while j < bytes.len() && (bytes[j] == b' ' || bytes[j] == b'\t') {
+                    j += 1;
+                }
+                if !after_dot && bytes.get(j) != Some(&b'(') {
+                    words.entry(&text[start..i]).or_insert(line);
+                }
+                continue;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    words
 }
 
 /// Macro folders from the environment variable.
@@ -122,4 +196,41 @@ fn stem(path: &Path) -> String {
     path.file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn words_not_called_skips_calls_comments_strings_and_fields() {
+        let text =
+            "// a comment with x\nlet a = frar(63);\nprint(\"b\"); m.c = 1;\n/* d\n */ e [1]";
+        let words = words_not_called(text);
+        assert_eq!(words.get("a"), Some(&2));
+        assert_eq!(words.get("e"), Some(&5));
+        for absent in ["x", "frar", "print", "b", "c", "d", "comment"] {
+            assert!(!words.contains_key(absent), "{absent}");
+        }
+    }
+
+    #[test]
+    fn a_user_macro_named_like_a_builtin_variable_is_refused() {
+        let dir = std::env::temp_dir().join(format!("magic-macro-clash-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("thetafr.rhai"),
+            "// macro thetafr\n// Clashes.\nlet q = 1;\n",
+        )
+        .unwrap();
+        let err = load(std::slice::from_ref(&dir)).unwrap_err();
+        assert!(err.contains("a macro cannot be named `thetafr`"), "{err}");
+        assert!(
+            err.contains("macro `fseries` uses `thetafr` as a variable (macros/fseries.rhai:"),
+            "{err}"
+        );
+        // The built-ins alone are consistent.
+        assert!(load(&[]).is_ok());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
