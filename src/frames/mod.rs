@@ -370,6 +370,21 @@ impl Workspace {
         self.store(command, dest, &result, why)
     }
 
+    /// D = f(S) over the whole range at once, for functions computed several
+    /// points at a time (`sinfr`, `cosfr`).
+    fn map1_block(
+        &mut self,
+        command: &'static str,
+        src: i64,
+        dest: i64,
+        why: &'static str,
+        f: impl Fn(&[f64]) -> Vec<f64>,
+    ) -> FrameResult<()> {
+        let dest = frame_number(command, dest)?;
+        let result = f(self.values(command, src)?);
+        self.store(command, dest, &result, why)
+    }
+
     /// D = f(A, B) point by point.
     fn map2(
         &mut self,
