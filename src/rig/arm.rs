@@ -46,7 +46,13 @@ impl ArmSpeedLaw {
 
     /// One classical RK4 step of dθ/dt = ω(θ).
     pub fn rk4_step(&self, theta_rad: f64, step_s: f64) -> f64 {
-        let k1 = self.omega(theta_rad);
+        self.rk4_step_from(theta_rad, self.omega(theta_rad), step_s)
+    }
+
+    /// The same step when ω(θ) is already known (the simulation has it from
+    /// `omega_and_acceleration`): one evaluation of Eq. 6 fewer, same result.
+    pub fn rk4_step_from(&self, theta_rad: f64, omega_rad_s: f64, step_s: f64) -> f64 {
+        let k1 = omega_rad_s;
         let k2 = self.omega(theta_rad + 0.5 * step_s * k1);
         let k3 = self.omega(theta_rad + 0.5 * step_s * k2);
         let k4 = self.omega(theta_rad + step_s * k3);

@@ -136,7 +136,7 @@ pub fn run(spec: &TrialSpec) -> Result<Trial, RigError> {
             arm_angle_deg.push(theta_deg);
             truth.push(truth_row(t_s, theta_deg, phi_rad, &motion));
         }
-        theta_rad = arm.rk4_step(theta_rad, step_s);
+        theta_rad = arm.rk4_step_from(theta_rad, omega_rad_s, step_s);
     }
 
     // White noise at the A/D, then quantisation through each macro's inverse calibration.
