@@ -165,8 +165,12 @@ pub fn run(
 ) -> Result<Vec<TrialOutcome>, String> {
     let trials = select_trials(&options.trials, options.shard);
     let names = preflight(options, &trials)?;
+    // Workers get the main thread's 8 MiB of stack and more: the call-depth
+    // cap (--max-call-depth, at most 256) was sized on the main thread, and
+    // rayon's default stack is smaller.
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)
+        .stack_size(16 << 20)
         .build()
         .map_err(|e| format!("error: cannot start the worker threads: {e}"))?;
     let workers = pool.current_num_threads().min(trials.len()).max(1);

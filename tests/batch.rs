@@ -271,3 +271,34 @@ fn refuses_an_output_folder_inside_a_trial_and_clashing_names() {
     assert_eq!(snapshot(&trials[0]), before);
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn runaway_recursion_in_a_worker_thread_is_stopped_not_crashed() {
+    // Worker threads need the stack the call-depth cap was sized for: the
+    // deepest allowed recursion must end in an error, not a stack overflow.
+    let root = temp("recursion");
+    let trials: Vec<PathBuf> = (0..2).map(|i| root.join(format!("t{i}"))).collect();
+    for t in &trials {
+        std::fs::create_dir_all(t).unwrap();
+    }
+    let script = root.join("rec.rhai");
+    std::fs::write(&script, "fn f(n) { f(n + 1) }\nf(0)\n").unwrap();
+    let r = batch(&[
+        "--script",
+        script.to_str().unwrap(),
+        "--out",
+        root.join("out").to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--max-call-depth",
+        "256",
+        "--quiet",
+        trials[0].to_str().unwrap(),
+        trials[1].to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("0 ok, 2 failed"), "{stderr}");
+    assert_eq!(stderr.matches("call-depth limit").count(), 2, "{stderr}");
+    let _ = std::fs::remove_dir_all(&root);
+}
