@@ -61,15 +61,7 @@ fn config_dir() -> Option<PathBuf> {
 }
 
 pub fn repl(args: ReplArgs) -> Result<(), String> {
-    if !args.data.is_dir() {
-        return Err(format!(
-            "error: the data folder '{}' does not exist",
-            args.data.display()
-        ));
-    }
-    if !args.limits.allow_any_path {
-        crate::script::paths::check_out_dir(&args.data, &args.out)?;
-    }
+    super::run::check_folders(&args.data, &args.out, args.limits.allow_any_path)?;
     let session = Session::new(SessionOptions {
         data_dir: args.data.clone(),
         out_dir: args.out.clone(),

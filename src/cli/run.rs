@@ -3,7 +3,7 @@
 use crate::script::{Limits, Session, SessionOptions};
 use clap::Args;
 use rhai::Dynamic;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 #[derive(Args)]
@@ -86,15 +86,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         allow_any_path: args.limits.allow_any_path,
         limits: args.limits.limits()?,
     };
-    if !args.data.is_dir() {
-        return Err(format!(
-            "error: the data folder '{}' does not exist",
-            args.data.display()
-        ));
-    }
-    if !args.limits.allow_any_path {
-        crate::script::paths::check_out_dir(&args.data, &args.out)?;
-    }
+    check_folders(&args.data, &args.out, args.limits.allow_any_path)?;
     let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
     let mut session = Session::new(options).map_err(|e| e.to_string())?;
     for assignment in &args.set {
@@ -118,6 +110,21 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             .workspace()
             .writecsv(&path, &frames)
             .map_err(|e| format!("error: --dump: {e}"))?;
+    }
+    Ok(())
+}
+
+/// The data folder exists, and the output folder cannot reach its
+/// recordings (unless every path is allowed). Shared by `run` and `repl`.
+pub fn check_folders(data: &Path, out: &Path, allow_any_path: bool) -> Result<(), String> {
+    if !data.is_dir() {
+        return Err(format!(
+            "error: the data folder '{}' does not exist",
+            data.display()
+        ));
+    }
+    if !allow_any_path {
+        crate::script::paths::check_out_dir(data, out)?;
     }
     Ok(())
 }

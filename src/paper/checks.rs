@@ -30,14 +30,7 @@ pub struct CheckRow {
     pub note: String,
 }
 
-fn get<'a>(
-    trials: &'a BTreeMap<&'static str, TrialResult>,
-    key: &str,
-) -> Result<&'a TrialResult, String> {
-    trials
-        .get(key)
-        .ok_or_else(|| format!("paper: §6 checks need trial {key}"))
-}
+use super::figures::get;
 
 fn rms(v: impl Iterator<Item = f64>) -> f64 {
     let (n, s) = v.fold((0usize, 0.0), |(n, s), x| (n + 1, s + x * x));

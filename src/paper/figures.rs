@@ -29,7 +29,8 @@ pub struct FigureSpec {
 const GREY: Rgb = Rgb(110, 110, 110);
 const SAMPLE_HZ: f64 = crate::rig::constants::SAMPLE_HZ;
 
-fn get<'a>(
+/// A trial by key, or an error naming it.
+pub(super) fn get<'a>(
     trials: &'a BTreeMap<&'static str, TrialResult>,
     key: &str,
 ) -> Result<&'a TrialResult, String> {
