@@ -262,8 +262,13 @@ fn run_in(
     dir: &Path,
 ) -> Result<Vec<(String, String)>, String> {
     if !dir.is_dir() {
+        let what = if dir.exists() {
+            "is not a folder"
+        } else {
+            "does not exist"
+        };
         return Err(format!(
-            "error: the trial folder '{}' does not exist",
+            "error: the trial folder '{}' {what}",
             dir.display()
         ));
     }
