@@ -157,7 +157,11 @@ fn plot_run_and_a_journal_that_replays() {
         text.contains("multc(1, 0.5, 3);"),
         "the :run file is inlined: {text}"
     );
-    assert!(!text.contains("bogus"), "failed entries stay out: {text}");
+    assert!(
+        text.contains("// failed: no command, macro or script function `bogus`")
+            && text.contains("\n// bogus();"),
+        "a failed entry is kept commented out: {text}"
+    );
     // Replaying the journal rebuilds frame 3 = 0.5 × the arm counts.
     let replay_out = f.root.join("replay");
     let r = Command::new(MAGIC)

@@ -142,7 +142,7 @@ enum Flow {
 /// The session and what the REPL remembers of it.
 struct Repl {
     session: Session,
-    /// Entries that ran without error, in order: the journal.
+    /// Every entry in order, failed ones commented out: the journal.
     journal: Vec<String>,
     entries: usize,
     failures: usize,
@@ -175,7 +175,10 @@ impl Repl {
                 }
                 self.journal.push(text.to_string());
             }
-            Err(e) => self.fail(e.to_string()),
+            Err(e) => {
+                self.journal.push(commented_out(text, &e.message));
+                self.fail(e.to_string());
+            }
         }
         Flow::Continue
     }
@@ -271,7 +274,10 @@ impl Repl {
                 println!("{path}");
                 self.journal.push(call);
             }
-            Err(e) => self.fail(e.to_string()),
+            Err(e) => {
+                self.journal.push(commented_out(&call, &e.message));
+                self.fail(e.to_string());
+            }
         }
     }
 
@@ -294,7 +300,11 @@ impl Repl {
                 self.journal
                     .push(format!("// :run {}\n{}", path.display(), text.trim_end()));
             }
-            Err(e) => self.fail(e.to_string()),
+            Err(e) => {
+                let run = format!(":run {}", path.display());
+                self.journal.push(commented_out(&run, &e.message));
+                self.fail(e.to_string());
+            }
         }
     }
 
@@ -306,13 +316,13 @@ impl Repl {
         };
         let data = self.session.sandbox().data_dir.clone();
         let mut text = format!(
-            "// magic repl journal: the entries that ran without error, in order.\n// Replay: magic run {} --data {}\n\n",
+            "// magic repl journal: the entries in order; those that failed are commented out.\n// Replay: magic run {} --data {}\n\n",
             path.display(),
             data.display()
         );
         for entry in &self.journal {
             text.push_str(entry);
-            if !entry.ends_with(';') && !entry.ends_with('}') {
+            if !entry.ends_with(';') && !entry.ends_with('}') && !entry.starts_with("// failed") {
                 text.push(';');
             }
             text.push('\n');
@@ -343,6 +353,17 @@ impl Repl {
         names.dedup();
         names
     }
+}
+
+/// A failed entry as the journal keeps it: commented out, with its error, so
+/// a replay skips it (what it did before failing is not replayed either).
+fn commented_out(text: &str, error: &str) -> String {
+    let mut out = format!("// failed: {}", error.lines().next().unwrap_or(""));
+    for line in text.lines() {
+        out.push_str("\n// ");
+        out.push_str(line);
+    }
+    out
 }
 
 /// A value as the REPL prints it: maps one entry per line.
