@@ -70,9 +70,12 @@ fn paper_writes_every_figure_and_both_reports() {
     }
     for c in &report.checks {
         let verdict = if c.pass { "PASS" } else { "FAIL" };
+        // The verdict must sit in this check's own row (found by its value).
+        let ours = c.ours.replace('|', "\\|");
         assert!(
-            md.contains(&format!("| {verdict} |")),
-            "report.md lacks the verdict of {}",
+            md.lines()
+                .any(|l| l.contains(&ours) && l.contains(&format!("| {verdict} |"))),
+            "report.md lacks the verdict of {} in its row",
             c.id
         );
     }
