@@ -196,9 +196,10 @@ pub fn run(
     Ok(outcomes.into_iter().flatten().collect())
 }
 
-/// One worker's engine and compiled script.
+/// One worker's engine, compiled script and `--set` variables.
 struct Worker {
     state: Result<(Session, rhai::AST), String>,
+    vars: Vec<(String, Dynamic)>,
 }
 
 impl Worker {
@@ -211,7 +212,14 @@ impl Worker {
                     .map_err(|e| e.to_string())?;
                 Ok((session, ast))
             });
-        Worker { state }
+        // `preflight` parsed each of these already; parsing is deterministic.
+        let vars = options
+            .vars
+            .iter()
+            .filter_map(|a| parse_assignment(a).ok())
+            .map(|(name, value)| (name.to_string(), value))
+            .collect();
+        Worker { state, vars }
     }
 
     fn run_trial(&mut self, options: &BatchOptions, name: &str, dir: &Path) -> TrialOutcome {
@@ -222,8 +230,9 @@ impl Worker {
             Ok((session, ast)) => {
                 // A panic is a bug in magic, but one trial's bug must not
                 // end the batch: record it and rebuild this worker's engine.
+                let vars = &self.vars;
                 std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    run_in(session, ast, options, name, dir)
+                    run_in(session, ast, vars, &options.out_dir.join(name), name, dir)
                 }))
                 .unwrap_or_else(|_| {
                     panicked = true;
@@ -257,7 +266,8 @@ impl Worker {
 fn run_in(
     session: &mut Session,
     ast: &rhai::AST,
-    options: &BatchOptions,
+    vars: &[(String, Dynamic)],
+    out_dir: &Path,
     name: &str,
     dir: &Path,
 ) -> Result<Vec<(String, String)>, String> {
@@ -272,10 +282,9 @@ fn run_in(
             dir.display()
         ));
     }
-    session.retarget(dir.to_path_buf(), options.out_dir.join(name));
-    for assignment in &options.vars {
-        let (var, value) = parse_assignment(assignment)?;
-        session.set_var(var, value);
+    session.retarget(dir.to_path_buf(), out_dir.to_path_buf());
+    for (var, value) in vars {
+        session.set_var(var, value.clone());
     }
     session.set_var("trial", Dynamic::from(name.to_string()));
     let value = session.run_ast(ast).map_err(|e| e.to_string())?;

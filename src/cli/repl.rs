@@ -166,9 +166,7 @@ impl Repl {
         if let Some(meta) = text.strip_prefix(':') {
             return self.meta(meta);
         }
-        self.entries += 1;
-        let label = format!("<input {}>", self.entries);
-        match self.session.run_source(&label, text) {
+        match self.run_entry(text) {
             Ok(value) => {
                 if !value.is_unit() {
                     println!("{}", show(&value));
@@ -181,6 +179,13 @@ impl Repl {
             }
         }
         Flow::Continue
+    }
+
+    /// Runs one entry under its own label, `<input N>`, for error places.
+    fn run_entry(&mut self, text: &str) -> Result<rhai::Dynamic, crate::script::ScriptError> {
+        self.entries += 1;
+        let label = format!("<input {}>", self.entries);
+        self.session.run_source(&label, text)
     }
 
     fn fail(&mut self, message: String) {
@@ -267,9 +272,7 @@ impl Repl {
             ));
         }
         let call = format!("plot({});", frames.join(", "));
-        self.entries += 1;
-        let label = format!("<input {}>", self.entries);
-        match self.session.run_source(&label, &call) {
+        match self.run_entry(&call) {
             Ok(path) => {
                 println!("{path}");
                 self.journal.push(call);
