@@ -52,6 +52,11 @@ pub enum ArmfitError {
     },
     #[error("'{path}': the least-squares fit is singular")]
     Singular { path: PathBuf },
+    #[error("armfit of '{path}': {source}")]
+    Budget {
+        path: PathBuf,
+        source: crate::budget::BudgetError,
+    },
 }
 
 /// armfit's findings.
@@ -101,11 +106,23 @@ impl fmt::Display for ArmfitReport {
         if self.repaired.is_empty() {
             writeln!(f, "no fly-back samples")?;
         } else {
-            let list: Vec<String> = self.repaired.iter().map(|i| (i + 1).to_string()).collect();
+            // A badly damaged record can have thousands: list the first 20.
+            let list: Vec<String> = self
+                .repaired
+                .iter()
+                .take(20)
+                .map(|i| (i + 1).to_string())
+                .collect();
+            let more = self.repaired.len().saturating_sub(20);
             writeln!(
                 f,
-                "repaired fly-back samples (1-based): {}",
-                list.join(", ")
+                "repaired fly-back samples (1-based): {}{}",
+                list.join(", "),
+                if more > 0 {
+                    format!(" … and {more} more ({} in all)", self.repaired.len())
+                } else {
+                    String::new()
+                }
             )?;
         }
         write!(
@@ -121,7 +138,15 @@ impl fmt::Display for ArmfitReport {
 /// `acoeff`, `bcoeff` (8 numbers each), `freq` (ω0, rad/s) and `align` (the
 /// filter's phase delay at the arm frequency, s), and returns the report.
 pub fn armfit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
-    let report = fit_folder(dir)?;
+    armfit_folder_within(dir, &crate::budget::Budget::unlimited())
+}
+
+/// [`armfit_folder`] within a deadline and memory ceiling.
+pub fn armfit_folder_within(
+    dir: &Path,
+    budget: &crate::budget::Budget,
+) -> Result<ArmfitReport, ArmfitError> {
+    let report = fit_files(&dir.join("limfr"), &dir.join("roti.mg2"), budget)?;
     ascii::write_numbers(&dir.join("acoeff"), &report.a)?;
     ascii::write_numbers(&dir.join("bcoeff"), &report.b)?;
     ascii::write_numbers(&dir.join("freq"), &[report.omega0_rad_s])?;
@@ -131,16 +156,43 @@ pub fn armfit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
 
 /// As [`armfit_folder`] but writes nothing.
 pub fn fit_folder(dir: &Path) -> Result<ArmfitReport, ArmfitError> {
-    let limfr = dir.join("limfr");
+    fit_files(
+        &dir.join("limfr"),
+        &dir.join("roti.mg2"),
+        &crate::budget::Budget::unlimited(),
+    )
+}
+
+/// The fit from the two files it reads, each path already resolved (a
+/// script's `armfit()` passes them through the sandbox), within `budget`.
+pub fn fit_files(
+    limfr: &Path,
+    roti: &Path,
+    budget: &crate::budget::Budget,
+) -> Result<ArmfitReport, ArmfitError> {
     // Scripts call this on their data folder: read no file whole that could
     // not be a trial (a frame holds at most MAX_POINTS values).
-    let limit = ascii::read_numbers_capped(&limfr, MAX_TEXT_BYTES)?[0];
+    let limit = ascii::read_numbers_capped(limfr, MAX_TEXT_BYTES)?[0];
     if !(limit.is_finite() && limit > 0.0) {
-        return Err(ArmfitError::BadLimit { path: limfr, limit });
+        return Err(ArmfitError::BadLimit {
+            path: limfr.to_path_buf(),
+            limit,
+        });
     }
-    let roti = dir.join("roti.mg2");
-    let counts = mg2::read_i2_prefix(&roti, crate::frames::MAX_POINTS as u64, usize::MAX)?;
-    fit_counts(&counts, limit, &roti)
+    let len = crate::io::open::open_regular(roti)?.1;
+    // Working memory: the counts, five f64 vectors of the samples, and the
+    // fit's design chunk; estimated before anything is read.
+    // (A file over the sample limit is left to the reader's own refusal.)
+    if len / 2 <= crate::frames::MAX_POINTS as u64 {
+        budget
+            .check_bytes("armfit", (len / 2).saturating_mul(2 + 5 * 8))
+            .map_err(|source| ArmfitError::Budget {
+                path: roti.to_path_buf(),
+                source,
+            })?;
+    }
+    let counts = mg2::read_i2_prefix(roti, crate::frames::MAX_POINTS as u64, usize::MAX)?;
+    fit_counts_within(&counts, limit, roti, budget)
 }
 
 /// The longest `limfr` armfit reads: one number needs a few bytes.
@@ -149,7 +201,26 @@ const MAX_TEXT_BYTES: u64 = 1 << 16;
 /// The fit itself, on arm-encoder counts (θ = 360 − 360·D/limit); `source`
 /// names the data in errors.
 pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitReport, ArmfitError> {
+    fit_counts_within(counts, limit, source, &crate::budget::Budget::unlimited())
+}
+
+/// Rows of the design matrix formed at a time: the normal equations are
+/// summed chunk by chunk, so memory does not grow with the record (a whole
+/// 16 M-sample design would be 4 GB). A 2048-point trial is one chunk.
+const FIT_CHUNK: usize = 8192;
+
+/// [`fit_counts`] within a deadline (checked between chunks).
+pub fn fit_counts_within(
+    counts: &[i16],
+    limit: f64,
+    source: &Path,
+    budget: &crate::budget::Budget,
+) -> Result<ArmfitReport, ArmfitError> {
     let path = source.to_path_buf();
+    let over_time = |source| ArmfitError::Budget {
+        path: path.clone(),
+        source,
+    };
     if counts.len() < MIN_POINTS {
         return Err(ArmfitError::TooFewPoints {
             path,
@@ -167,6 +238,7 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
         .collect();
     let median_step_deg = median(&steps);
     let turns_estimate = median_step_deg * steps.len() as f64 / 360.0;
+    drop(steps);
     if median_step_deg <= 0.0 || turns_estimate < 2.0 {
         return Err(ArmfitError::NoRotation {
             path,
@@ -196,9 +268,12 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
     // Harmonics of dt/dθ that the sampling can separate (aliasing in θ).
     let fit_harmonics =
         (((samples_per_turn - 1.0) / 2.0).floor() as usize).clamp(ARM_HARMONICS, MAX_FIT_HARMONICS);
-    let used: Vec<usize> = (0..unwrapped.len())
-        .filter(|i| !repaired.contains(i))
-        .collect();
+    budget.check_time().map_err(over_time)?;
+    let mut is_repaired = vec![false; unwrapped.len()];
+    for &i in &repaired {
+        is_repaired[i] = true;
+    }
+    let used: Vec<usize> = (0..unwrapped.len()).filter(|&i| !is_repaired[i]).collect();
     let unknowns = 2 + 2 * fit_harmonics;
     if used.len() < 3 * unknowns {
         return Err(ArmfitError::TooFewPoints {
@@ -223,23 +298,32 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
             s = next;
         }
     };
-    // The design matrix once; nalgebra's matrix products form the normal
-    // equations (much faster than summing outer products point by point).
-    let mut design = DMatrix::<f64>::zeros(used.len(), unknowns);
-    let mut times = DVector::<f64>::zeros(used.len());
-    let mut row = vec![0.0; unknowns];
-    for (r, &i) in used.iter().enumerate() {
-        features(unwrapped[i], &mut row);
-        for (j, &v) in row.iter().enumerate() {
-            design[(r, j)] = v;
+    // The design matrix chunk by chunk; nalgebra's matrix products form the
+    // normal equations (much faster than summing outer products point by point).
+    let design_chunk = |rows: &[usize]| {
+        let mut design = DMatrix::<f64>::zeros(rows.len(), unknowns);
+        let mut times = DVector::<f64>::zeros(rows.len());
+        let mut row = vec![0.0; unknowns];
+        for (r, &i) in rows.iter().enumerate() {
+            features(unwrapped[i], &mut row);
+            for (j, &v) in row.iter().enumerate() {
+                design[(r, j)] = v;
+            }
+            times[r] = i as f64 / SAMPLE_HZ;
         }
-        times[r] = i as f64 / SAMPLE_HZ;
+        (design, times)
+    };
+    let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
+    let mut rhs = DVector::<f64>::zeros(unknowns);
+    for rows in used.chunks(FIT_CHUNK) {
+        budget.check_time().map_err(over_time)?;
+        let (design, times) = design_chunk(rows);
+        // `transpose() *` goes through nalgebra's blocked gemm; `tr_mul` would
+        // take one dot product per entry and is several times slower here.
+        let design_t = design.transpose();
+        normal += &design_t * &design;
+        rhs += &design_t * &times;
     }
-    // `transpose() *` goes through nalgebra's blocked gemm; `tr_mul` would
-    // take one dot product per entry and is several times slower here.
-    let design_t = design.transpose();
-    let normal = &design_t * &design;
-    let rhs = &design_t * &times;
     let coef = normal
         .cholesky()
         .ok_or(ArmfitError::Singular { path: path.clone() })?
@@ -248,7 +332,12 @@ pub fn fit_counts(counts: &[i16], limit: f64, source: &Path) -> Result<ArmfitRep
     if seconds_per_rad <= 0.0 {
         return Err(ArmfitError::Singular { path });
     }
-    let sum_sq = (&times - &design * &coef).norm_squared();
+    let mut sum_sq = 0.0;
+    for rows in used.chunks(FIT_CHUNK) {
+        budget.check_time().map_err(over_time)?;
+        let (design, times) = design_chunk(rows);
+        sum_sq += (&times - &design * &coef).norm_squared();
+    }
     // A time misfit δt is an angle misfit ω δt.
     let residual_deg = (sum_sq / used.len() as f64).sqrt() / seconds_per_rad * 180.0 / PI;
 

@@ -108,6 +108,22 @@ fn trial_name(dir: &Path) -> String {
 /// parse, the script compiles, trial names are distinct, and the output
 /// folder is not inside a trial folder.
 fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, String> {
+    if options.jobs > MAX_JOBS {
+        return Err(format!(
+            "error: --jobs {} is more than the {MAX_JOBS} worker threads a batch may start (0 means one per core)",
+            options.jobs
+        ));
+    }
+    let summary = summary_name(options.shard);
+    let summary_path = options.out_dir.join(&summary);
+    if let Ok(meta) = std::fs::symlink_metadata(&summary_path) {
+        if !meta.is_file() {
+            return Err(format!(
+                "error: '{}' exists and is not a regular file, so the batch's summary could not be written there; move it away first",
+                summary_path.display()
+            ));
+        }
+    }
     for assignment in &options.vars {
         let _checked = parse_assignment(assignment)?;
     }
@@ -137,6 +153,12 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
             }
         }
         let name = trial_name(dir);
+        if name == summary {
+            return Err(format!(
+                "error: the trial folder '{}' is named like the batch summary '{summary}': its outputs and the summary would collide; rename the folder",
+                dir.display()
+            ));
+        }
         if let Some(other) = seen.insert(name.clone(), dir.clone()) {
             return Err(format!(
                 "error: trial folders '{}' and '{}' share the name '{name}', and their outputs would mix under '{}'",
@@ -154,6 +176,82 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
         )
     })?;
     Ok(names)
+}
+
+/// The checks `run` makes before any worker starts, for a caller that
+/// must know them passed before it takes the output folder's lock.
+pub fn check(options: &BatchOptions) -> Result<(), String> {
+    preflight(options, &select_trials(&options.trials, options.shard)).map(|_| ())
+}
+
+/// Most worker threads a batch starts: each has a 16 MiB stack, and more
+/// threads than this gain nothing on any machine that runs magic.
+pub const MAX_JOBS: usize = 64;
+
+/// Holds the output folder for one batch: an advisory lock on
+/// `OUT/.magic-batch.lock`, released when dropped or when the process
+/// ends (even killed), so two batches never write into one folder at once.
+pub struct OutLock {
+    _file: std::fs::File,
+}
+
+/// Takes the output folder's lock, or says another batch holds it.
+pub fn lock_out_dir(out_dir: &Path) -> Result<OutLock, String> {
+    std::fs::create_dir_all(out_dir).map_err(|e| {
+        format!(
+            "error: cannot create the output folder '{}': {e}",
+            out_dir.display()
+        )
+    })?;
+    let path = out_dir.join(".magic-batch.lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| format!("error: cannot open the lock '{}': {e}", path.display()))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::io::AsRawFd;
+        // SAFETY: flock on a descriptor this function owns; no memory is shared.
+        if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } != 0 {
+            return Err(format!(
+                "error: another batch is writing into '{}' (it holds '{}'); wait for it or give --out another folder",
+                out_dir.display(),
+                path.display()
+            ));
+        }
+    }
+    Ok(OutLock { _file: file })
+}
+
+/// Removes temporary files a killed run left (`.NAME.XXXXXX.tmp`, the
+/// atomic writer's) from the output folder and each trial's folder in it.
+pub fn remove_stale_temporaries(out_dir: &Path) {
+    let is_tmp = |name: &str| name.starts_with('.') && name.ends_with(".tmp");
+    let Ok(entries) = std::fs::read_dir(out_dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Ok(kind) = entry.file_type() else {
+            continue;
+        };
+        if kind.is_file() && is_tmp(&name) {
+            let _ = std::fs::remove_file(entry.path());
+        } else if kind.is_dir() {
+            for inner in std::fs::read_dir(entry.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
+                let inner_name = inner.file_name().to_string_lossy().into_owned();
+                if inner.file_type().is_ok_and(|k| k.is_file()) && is_tmp(&inner_name) {
+                    let _ = std::fs::remove_file(inner.path());
+                }
+            }
+        }
+    }
 }
 
 /// Runs the script on every selected trial. `on_done` is called from the

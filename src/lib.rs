@@ -4,6 +4,7 @@
 
 pub mod armfit;
 pub mod batch;
+pub mod budget;
 pub mod cli;
 pub mod dsp;
 pub mod frames;

@@ -55,6 +55,11 @@ pub fn batch(args: BatchArgs) -> Result<(), String> {
             ..SessionOptions::default()
         },
     };
+    // Held until the summary is written: a second batch into this folder
+    // is refused instead of racing this one.
+    crate::batch::check(&options)?;
+    let _lock = crate::batch::lock_out_dir(&options.out_dir)?;
+    crate::batch::remove_stale_temporaries(&options.out_dir);
     let count = crate::batch::select_trials(&options.trials, options.shard).len();
     let bar = if args.quiet {
         ProgressBar::hidden()

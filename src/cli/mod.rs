@@ -56,6 +56,13 @@ struct HelpArgs {
 
 /// Entry point of the binary: never lets a panic's backtrace reach a user.
 pub fn main() -> ExitCode {
+    // A closed standard output (`magic run … | head`) ends magic quietly, as
+    // it ends any Unix filter, instead of a panic in `println!`.
+    #[cfg(unix)]
+    // SAFETY: restoring the default action of one signal before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     std::panic::set_hook(Box::new(|info| {
         eprintln!("magic: internal error: {info}\nThis is a bug in magic; please report it with the command you ran.");
     }));

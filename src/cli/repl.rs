@@ -98,23 +98,28 @@ pub fn repl(args: ReplArgs) -> Result<(), String> {
         println!("magic repl: MAGIC commands and macros; :help for more, Ctrl-D to leave.");
     }
 
-    loop {
-        match editor.readline("magic> ") {
-            Ok(entry) => {
-                if !entry.trim().is_empty() {
-                    let _ = editor.add_history_entry(entry.as_str());
+    if interactive {
+        loop {
+            match editor.readline("magic> ") {
+                Ok(entry) => {
+                    // Long pasted entries stay out of the history file.
+                    if !entry.trim().is_empty() && entry.len() <= MAX_HISTORY_ENTRY {
+                        let _ = editor.add_history_entry(entry.as_str());
+                    }
+                    if repl.handle(&entry) == Flow::Quit {
+                        break;
+                    }
+                    if let Some(helper) = editor.helper_mut() {
+                        helper.names = repl.completion_names();
+                    }
                 }
-                if repl.handle(&entry) == Flow::Quit {
-                    break;
-                }
-                if let Some(helper) = editor.helper_mut() {
-                    helper.names = repl.completion_names();
-                }
+                Err(ReadlineError::Interrupted) => continue,
+                Err(ReadlineError::Eof) => break,
+                Err(e) => return Err(format!("error: reading input: {e}")),
             }
-            Err(ReadlineError::Interrupted) => continue,
-            Err(ReadlineError::Eof) => break,
-            Err(e) => return Err(format!("error: reading input: {e}")),
         }
+    } else {
+        run_piped(&mut repl, &mut editor)?;
     }
     if let Some(h) = history {
         let saved = std::fs::create_dir_all(h.parent().unwrap_or(Path::new(".")))
@@ -285,14 +290,17 @@ impl Repl {
     }
 
     fn run_file(&mut self, path: &Path) {
-        let text = match std::fs::read_to_string(path) {
+        // Only script files: a syntax error quotes the failing line, which
+        // must not become a way to show any file's content.
+        if path.extension().is_none_or(|e| e != "rhai") {
+            return self.fail(format!(
+                "error: :run takes a .rhai script, not '{}'",
+                path.display()
+            ));
+        }
+        let text = match crate::io::open::read_text(path, crate::script::macros::MAX_SOURCE_BYTES) {
             Ok(t) => t,
-            Err(e) => {
-                return self.fail(format!(
-                    "error: cannot read script '{}': {e}",
-                    path.display()
-                ))
-            }
+            Err(e) => return self.fail(format!("error: cannot run script: {e}")),
         };
         match self.session.run_source(&path.display().to_string(), &text) {
             Ok(value) => {
@@ -442,6 +450,68 @@ impl Helper for ReplHelper {}
 /// True while brackets opened outside strings and comments are not yet
 /// closed: the entry continues on the next line. Unbalanced closers are left
 /// for the parser to report.
+/// The longest entry kept in the history file.
+const MAX_HISTORY_ENTRY: usize = 4096;
+
+/// The longest entry read from a pipe (an unclosed bracket would otherwise
+/// gather the whole input into one entry).
+const MAX_PIPED_ENTRY: usize = 1 << 20;
+
+/// Standard input that is not a terminal: lines gathered into entries as
+/// the prompt would (until brackets, strings and comments close), entries
+/// up to 4 KB kept in the history (as many as the editor keeps), and an entry left unfinished at the end of the
+/// input reported as a failure rather than dropped.
+fn run_piped(
+    repl: &mut Repl,
+    editor: &mut Editor<ReplHelper, DefaultHistory>,
+) -> Result<(), String> {
+    use std::io::BufRead;
+    let stdin = std::io::stdin();
+    let mut pending = String::new();
+    let mut line = String::new();
+    let mut reader = stdin.lock();
+    loop {
+        line.clear();
+        let read = reader
+            .read_line(&mut line)
+            .map_err(|e| format!("error: reading input: {e}"))?;
+        if read == 0 {
+            break;
+        }
+        let text = line.strip_suffix('\n').unwrap_or(&line);
+        let text = text.strip_suffix('\r').unwrap_or(text);
+        if !pending.is_empty() {
+            pending.push('\n');
+        }
+        pending.push_str(text);
+        if pending.len() > MAX_PIPED_ENTRY {
+            repl.fail(format!(
+                "error: an entry read from standard input is longer than {MAX_PIPED_ENTRY} bytes (an unclosed bracket or string?); it was dropped"
+            ));
+            pending.clear();
+            continue;
+        }
+        if is_incomplete(&pending) {
+            continue;
+        }
+        let entry = std::mem::take(&mut pending);
+        if !entry.trim().is_empty() && entry.len() <= MAX_HISTORY_ENTRY {
+            let _ = editor.add_history_entry(entry.as_str());
+        }
+        if repl.handle(&entry) == Flow::Quit {
+            return Ok(());
+        }
+    }
+    if !pending.trim().is_empty() {
+        let first = pending.lines().next().unwrap_or_default();
+        repl.fail(format!(
+            "error: the input ended inside an unfinished entry (an unclosed bracket, string or comment), starting `{}`; it was not run",
+            first.chars().take(60).collect::<String>()
+        ));
+    }
+    Ok(())
+}
+
 fn is_incomplete(text: &str) -> bool {
     if text.trim_start().starts_with(':') {
         return false;

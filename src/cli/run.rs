@@ -4,7 +4,6 @@ use crate::script::{Limits, Session, SessionOptions};
 use clap::Args;
 use rhai::Dynamic;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 #[derive(Args)]
 pub struct RunArgs {
@@ -38,7 +37,8 @@ pub struct LimitArgs {
     /// Let scripts read and write anywhere.
     #[arg(long)]
     pub allow_any_path: bool,
-    /// Rhai operations allowed per script or macro run.
+    /// Rhai operations allowed per script or macro run (0: no operation
+    /// limit; --timeout still holds).
     #[arg(long, default_value_t = Limits::default().max_operations)]
     pub max_operations: u64,
     /// Depth of nested function calls.
@@ -53,18 +53,29 @@ pub struct LimitArgs {
     /// Total values all frames together may hold.
     #[arg(long, default_value_t = Limits::default().max_frame_values)]
     pub max_frame_values: usize,
-    /// Wall-clock seconds a script may run.
+    /// Wall-clock seconds a script may run (native commands included).
     #[arg(long, default_value_t = Limits::default().timeout.as_secs_f64())]
     pub timeout: f64,
+    /// Megabytes one command may allocate for its work (reads, plots, fits).
+    #[arg(long, value_name = "MB", default_value_t = Limits::default().max_memory >> 20)]
+    pub max_memory: u64,
 }
 
 impl LimitArgs {
     pub fn limits(&self) -> Result<Limits, String> {
-        if !(self.timeout.is_finite() && self.timeout > 0.0) {
-            return Err(format!(
-                "error: --timeout must be a positive number of seconds, found {}",
-                self.timeout
-            ));
+        let timeout =
+            crate::budget::timeout_from_secs(self.timeout).map_err(|e| format!("error: {e}"))?;
+        if self.max_memory == 0 {
+            return Err("error: --max-memory must be at least 1 (MB)".into());
+        }
+        if self.max_frame_values == 0 {
+            return Err("error: --max-frame-values must be at least 1".into());
+        }
+        // 0 would mean "no limit" to Rhai: a string or array could then
+        // grow until the allocator aborts. (--max-operations 0 is allowed:
+        // the timeout still bounds the run.)
+        if self.max_string == 0 || self.max_array == 0 {
+            return Err("error: --max-string and --max-array must be at least 1".into());
         }
         Ok(Limits {
             max_operations: self.max_operations,
@@ -72,7 +83,8 @@ impl LimitArgs {
             max_string_size: self.max_string,
             max_array_size: self.max_array,
             max_frame_values: self.max_frame_values,
-            timeout: Duration::from_secs_f64(self.timeout),
+            timeout,
+            max_memory: self.max_memory.saturating_mul(1 << 20),
             ..Limits::default()
         })
     }
@@ -98,18 +110,29 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         print_value(&value);
     }
     if let (Some(frames), Some(path)) = (dump, args.dump_csv) {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(|e| {
-                format!(
-                    "error: --dump-csv: cannot create '{}': {e}",
-                    parent.display()
-                )
-            })?;
-        }
-        session
-            .workspace()
-            .writecsv(&path, &frames)
+        let ws = session.workspace();
+        if path.as_os_str() == "-" {
+            let stdout = std::io::stdout();
+            let mut lock = stdout.lock();
+            ws.write_table_to("--dump", &frames, |fill| {
+                fill(&mut lock).map_err(|source| crate::frames::FrameError::Io {
+                    command: "--dump",
+                    source: crate::io::IoError::write(Path::new("<stdout>"), source),
+                })
+            })
             .map_err(|e| format!("error: --dump: {e}"))?;
+        } else {
+            let mut protected = vec![args.data.clone()];
+            protected.extend(args.macro_dirs.iter().cloned());
+            crate::script::paths::check_cli_output(
+                "--dump-csv",
+                &path,
+                &protected,
+                args.limits.allow_any_path,
+            )?;
+            ws.writecsv(&path, &frames)
+                .map_err(|e| format!("error: --dump: {e}"))?;
+        }
     }
     Ok(())
 }
@@ -142,22 +165,38 @@ fn print_value(value: &Dynamic) {
 /// `1-40,51,53-56` into frame numbers.
 pub fn parse_frame_list(text: &str) -> Result<Vec<i64>, String> {
     let bad = || format!("error: --dump expects frames like 1-40 or 1,2,51, found '{text}'");
+    let max = crate::frames::MAX_FRAMES as i64;
+    let check = |f: i64| {
+        if (1..=max).contains(&f) {
+            Ok(f)
+        } else {
+            Err(format!(
+                "error: --dump: frame {f} does not exist: frames are numbered 1 to {max}"
+            ))
+        }
+    };
     let mut frames = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         match part.split_once('-') {
             Some((a, b)) => {
-                let a: i64 = a.trim().parse().map_err(|_| bad())?;
-                let b: i64 = b.trim().parse().map_err(|_| bad())?;
+                let a = check(a.trim().parse().map_err(|_| bad())?)?;
+                let b = check(b.trim().parse().map_err(|_| bad())?)?;
                 if a > b {
                     return Err(bad());
                 }
                 frames.extend(a..=b);
             }
-            None => frames.push(part.parse().map_err(|_| bad())?),
+            None => frames.push(check(part.parse().map_err(|_| bad())?)?),
         }
     }
     if frames.is_empty() {
         return Err(bad());
+    }
+    if frames.len() > crate::frames::MAX_FRAMES {
+        return Err(format!(
+            "error: --dump lists {} frames, more than the {max} a workspace holds",
+            frames.len()
+        ));
     }
     Ok(frames)
 }

@@ -24,8 +24,9 @@ pub struct SimulateArgs {
     /// Samples per channel at 3 Hz.
     #[arg(long, default_value_t = 2048)]
     pub points: usize,
-    /// Random seed: the same seed gives byte-identical files.
-    #[arg(long, default_value_t = 1)]
+    /// Random seed: the same seed gives byte-identical files (0 to 2^63 − 1,
+    /// which trial.toml can record).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
     pub seed: u64,
     /// Noise scale: 1 is what the memo's sensors show, 0 none.
     #[arg(long, default_value_t = 1.0)]
@@ -65,12 +66,19 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
 
 #[derive(Args)]
 pub struct ArmfitArgs {
-    /// A trial folder holding roti.mg2 and limfr.
+    /// A trial folder holding roti.mg2 and limfr; armfit writes acoeff,
+    /// bcoeff, freq and align there.
     pub dir: PathBuf,
+    /// Megabytes the fit may allocate (about 42 bytes per sample).
+    #[arg(long, value_name = "MB", default_value_t = crate::budget::DEFAULT_MAX_MEMORY >> 20)]
+    pub max_memory: u64,
 }
 
 pub fn armfit(args: ArmfitArgs) -> Result<(), String> {
-    let report = crate::armfit::armfit_folder(&args.dir).map_err(|e| format!("error: {e}"))?;
+    let budget =
+        crate::budget::Budget::unlimited().with_max_bytes(args.max_memory.saturating_mul(1 << 20));
+    let report = crate::armfit::armfit_folder_within(&args.dir, &budget)
+        .map_err(|e| format!("error: {e}"))?;
     println!("{report}");
     println!(
         "wrote acoeff, bcoeff, freq and align in {}",

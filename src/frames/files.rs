@@ -73,18 +73,39 @@ impl Workspace {
 
     /// `writecsv file frames`: writes the frames over the range as CSV with a
     /// header row `point,x,f<N>…`; x is the x labelling of the first frame.
+    /// Rows are streamed to the file (never held whole), with the deadline
+    /// checked as they go.
     pub fn writecsv(&self, path: &Path, frames: &[i64]) -> FrameResult<()> {
         let command = "writecsv";
-        let table = self.table(command, frames)?;
-        io::csv::write_table(path, &table).map_err(|source| FrameError::Io { command, source })
+        self.write_table_to(command, frames, |fill| {
+            io::atomic::write_with(path, fill).map_err(|source| FrameError::Io { command, source })
+        })
     }
 
-    /// The frames over the range as a table: point, x, then one column each.
-    pub fn table(&self, command: &'static str, frames: &[i64]) -> FrameResult<io::csv::Table> {
+    /// Streams the frames over the range as CSV through `sink`, which gets a
+    /// filler to call on its writer (a file by atomic rename, or stdout).
+    pub fn write_table_to(
+        &self,
+        command: &'static str,
+        frames: &[i64],
+        sink: impl FnOnce(
+            &mut dyn FnMut(&mut dyn std::io::Write) -> std::io::Result<()>,
+        ) -> FrameResult<()>,
+    ) -> FrameResult<()> {
         if frames.is_empty() {
             return Err(FrameError::Invalid {
                 command,
                 message: "no frames given".into(),
+            });
+        }
+        if frames.len() > super::MAX_FRAMES {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "{} frames given, more than the {} a workspace holds",
+                    frames.len(),
+                    super::MAX_FRAMES
+                ),
             });
         }
         let mut columns = Vec::with_capacity(frames.len());
@@ -92,22 +113,43 @@ impl Workspace {
             columns.push(self.values(command, f)?);
         }
         let x_axis = self.frame(frames[0] as usize).expect("checked").x_axis;
-        let mut header = vec!["point".to_string(), "x".to_string()];
-        header.extend(frames.iter().map(|f| format!("f{f}")));
-        let rows = (self.range.first..=self.range.last)
-            .enumerate()
-            .map(|(i, p)| {
-                let mut row = vec![p as f64, x_axis.x(p)];
-                row.extend(columns.iter().map(|c| c[i]));
-                row
-            })
-            .collect();
-        Ok(io::csv::Table { header, rows })
+        let budget = self.budget;
+        let range = self.range;
+        let mut timed_out = None;
+        let result = sink(&mut |w: &mut dyn std::io::Write| {
+            let header: Vec<String> = ["point".to_string(), "x".to_string()]
+                .into_iter()
+                .chain(frames.iter().map(|f| format!("f{f}")))
+                .collect();
+            writeln!(w, "{}", header.join(","))?;
+            for (i, p) in (range.first..=range.last).enumerate() {
+                if i % 4096 == 4095 {
+                    if let Err(e) = budget.check_time() {
+                        timed_out = Some(e);
+                        return Err(std::io::Error::other("timed out"));
+                    }
+                }
+                write!(w, "{p},{}", x_axis.x(p))?;
+                for c in &columns {
+                    write!(w, ",{}", c[i])?;
+                }
+                w.write_all(b"\n")?;
+            }
+            Ok(())
+        });
+        match timed_out {
+            Some(source) => Err(FrameError::Budget { command, source }),
+            None => result,
+        }
     }
 
-    /// The longest text file a reader accepts under the frame-memory limit.
+    /// The longest text file a reader accepts: 64 bytes per value the
+    /// frame-memory limit allows, and a fifth of the memory ceiling (the
+    /// text, then up to one 8-byte value per 2 bytes of it, are held at once).
     fn max_text_bytes(&self) -> u64 {
-        (self.max_values as u64).saturating_mul(io::TEXT_BYTES_PER_VALUE)
+        (self.max_values as u64)
+            .saturating_mul(io::TEXT_BYTES_PER_VALUE)
+            .min(self.budget.max_bytes() / 5)
     }
 
     fn place(&mut self, command: &'static str, frame: i64, values: &[f64]) -> FrameResult<usize> {

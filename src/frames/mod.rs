@@ -136,6 +136,11 @@ pub enum FrameError {
         command: &'static str,
         source: IoError,
     },
+    #[error("{command}: {source}")]
+    Budget {
+        command: &'static str,
+        source: crate::budget::BudgetError,
+    },
     #[error("{command}: writing frame {frame} would make the frames hold {needed} values in all, more than the frame-memory limit of {limit}")]
     MemoryLimit {
         command: &'static str,
@@ -156,6 +161,8 @@ pub struct Workspace {
     x_axis: XAxis,
     /// Cap on the total number of values held in all frames.
     max_values: usize,
+    /// Deadline and memory ceiling for long commands (CSV writing, reads).
+    budget: crate::budget::Budget,
 }
 
 impl Default for Workspace {
@@ -171,7 +178,17 @@ impl Workspace {
             range: PointRange { first: 1, last: 1 },
             x_axis: XAxis::POINTS,
             max_values: 64 * 1024 * 1024,
+            budget: crate::budget::Budget::unlimited(),
         }
+    }
+
+    /// Sets the deadline and memory ceiling long commands honour.
+    pub fn set_budget(&mut self, budget: crate::budget::Budget) {
+        self.budget = budget;
+    }
+
+    pub fn budget(&self) -> crate::budget::Budget {
+        self.budget
     }
 
     /// Sets the cap on the total number of values in all frames.

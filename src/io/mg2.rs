@@ -15,8 +15,7 @@ pub fn read_i2(path: &Path) -> Result<Vec<i16>, IoError> {
 /// values wanted are ever in memory.
 pub fn read_i2_prefix(path: &Path, max_values: u64, take: usize) -> Result<Vec<i16>, IoError> {
     use std::io::Read;
-    let file = std::fs::File::open(path).map_err(|e| IoError::read(path, e))?;
-    let len = file.metadata().map_err(|e| IoError::read(path, e))?.len();
+    let (file, len) = super::open::open_regular(path)?;
     if len % 2 != 0 {
         return Err(IoError::OddLength {
             path: path.to_path_buf(),

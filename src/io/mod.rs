@@ -9,6 +9,7 @@ pub mod ascii;
 pub mod atomic;
 pub mod csv;
 pub mod mg2;
+pub mod open;
 
 use std::path::{Path, PathBuf};
 
@@ -43,6 +44,10 @@ pub enum IoError {
     },
     #[error("'{path}': {message}")]
     Csv { path: PathBuf, message: String },
+    #[error("'{path}' is {kind}, not a regular file; magic reads only regular files")]
+    NotRegular { path: PathBuf, kind: &'static str },
+    #[error("'{path}' is a symbolic link; magic does not write through links")]
+    Link { path: PathBuf },
     #[error("'{path}' holds {found} {unit}, more than the limit of {limit}")]
     TooLarge {
         path: PathBuf,
@@ -66,8 +71,7 @@ const QUOTE_CHARS: usize = 40;
 /// past that (so a device or a sparse file of gigabytes costs nothing).
 pub(crate) fn read_bounded(path: &Path, max_bytes: u64) -> Result<Vec<u8>, IoError> {
     use std::io::Read;
-    let file = std::fs::File::open(path).map_err(|e| IoError::read(path, e))?;
-    let len = file.metadata().map_err(|e| IoError::read(path, e))?.len();
+    let (file, len) = open::open_regular(path)?;
     let too_large = |found: u64| IoError::TooLarge {
         path: path.to_path_buf(),
         found,

@@ -17,6 +17,56 @@ impl Rect {
     }
 }
 
+/// Series longer than this are thinned before drawing (a figure is at most a
+/// few thousand pixels wide; plotters takes about 0.1 ms a point).
+pub(crate) const THIN_ABOVE: usize = 8192;
+
+/// Columns per plot width the thinning keeps: two per pixel of the widest
+/// figure, so the drawn envelope is unchanged to the pixel.
+const THIN_COLUMNS: f64 = 8192.0;
+
+/// Thins a long series for drawing: consecutive points that fall in one
+/// narrow x column (1/8192 of the visible width) are replaced by the first,
+/// the lowest, the highest and the last of them, in their order. A line
+/// through the kept points covers the same pixels as one through all of
+/// them, and a series of any length costs at most a few thousand points.
+pub(crate) fn thin(points: Vec<(f64, f64)>, rect: Rect) -> Vec<(f64, f64)> {
+    if points.len() <= THIN_ABOVE || rect.x_hi <= rect.x_lo {
+        return points;
+    }
+    let column = |x: f64| ((x - rect.x_lo) / (rect.x_hi - rect.x_lo) * THIN_COLUMNS).floor() as i64;
+    let mut kept = Vec::with_capacity(4 * THIN_COLUMNS as usize + 8);
+    let mut start = 0;
+    while start < points.len() {
+        let c = column(points[start].0);
+        let mut end = start + 1;
+        while end < points.len() && column(points[end].0) == c {
+            end += 1;
+        }
+        let run = &points[start..end];
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in run.iter().enumerate() {
+            if p.1 < run[lo].1 {
+                lo = i;
+            }
+            if p.1 > run[hi].1 {
+                hi = i;
+            }
+        }
+        let mut picks = [0, lo.min(hi), lo.max(hi), run.len() - 1];
+        picks.sort_unstable();
+        let mut last = usize::MAX;
+        for i in picks {
+            if i != last {
+                kept.push(run[i]);
+                last = i;
+            }
+        }
+        start = end;
+    }
+    kept
+}
+
 /// Splits a polyline into the pieces inside `rect`, cutting segments at its edges.
 pub(crate) fn clip_polyline(points: &[(f64, f64)], rect: Rect) -> Vec<Vec<(f64, f64)>> {
     let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
@@ -92,6 +142,37 @@ fn clip_segment(p0: (f64, f64), p1: (f64, f64), rect: Rect) -> Option<((f64, f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn thinning_keeps_every_extreme_and_the_ends() {
+        let rect = Rect {
+            x_lo: 0.0,
+            x_hi: 1.0,
+            y_lo: -2.0,
+            y_hi: 2.0,
+        };
+        let n = 1_000_000;
+        let points: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let x = i as f64 / (n - 1) as f64;
+                (
+                    x,
+                    (2.0 * std::f64::consts::PI * 50.0 * x).sin()
+                        + if i == 123_457 { 1.5 } else { 0.0 },
+                )
+            })
+            .collect();
+        let kept = thin(points.clone(), rect);
+        assert!(kept.len() <= 4 * 8192 + 8, "{}", kept.len());
+        assert_eq!(kept.first(), points.first());
+        assert_eq!(kept.last(), points.last());
+        // The spike survives, and so do the sine's extremes.
+        assert!(kept.contains(&points[123_457]));
+        let max = kept.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert_eq!(max, points.iter().map(|p| p.1).fold(f64::MIN, f64::max));
+        // Short series are untouched.
+        assert_eq!(thin(points[..100].to_vec(), rect), points[..100].to_vec());
+    }
 
     const UNIT: Rect = Rect {
         x_lo: 0.0,

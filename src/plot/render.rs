@@ -197,6 +197,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             y_lo: plan.lo,
             y_hi: plan.hi,
         };
+        let points = super::clip::thin(points, rect);
         let line = style::stroke(s.color, style::LINE_WIDTH);
         let visible = points.iter().copied().filter(|p| rect.contains(*p));
         match s.style {

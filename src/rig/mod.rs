@@ -36,7 +36,7 @@ pub enum RigError {
     UnknownTable(String),
     #[error("invalid trial: {0}")]
     InvalidSpec(String),
-    #[error("'{dir}' already holds a recording ({file}); refusing to overwrite it without being told to")]
+    #[error("'{dir}' already holds a recording ({file}); refusing to overwrite it (give --overwrite to replace the trial)")]
     WouldOverwrite { dir: PathBuf, file: String },
     #[error("cannot create folder '{path}': {source}")]
     CreateDir {
@@ -126,23 +126,30 @@ impl Trial {
     /// removes the old recording (every .mg2 file and the files armfit and
     /// the rig wrote), so no stale channel or coefficient survives.
     pub fn write(&self, dir: &Path, overwrite: bool) -> Result<TrialSummary, RigError> {
-        std::fs::create_dir_all(dir).map_err(|source| RigError::CreateDir {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let listing = std::fs::read_dir(dir).map_err(|source| RigError::ListDir {
-            path: dir.to_path_buf(),
-            source,
-        })?;
+        // Every text first: a failure here must leave nothing on disk.
+        let texts = [
+            (
+                "limfr",
+                format!("{}\n", self.record.data_system.arm_encoder_limit),
+            ),
+            ("trial.toml", self.trial_toml()?),
+            ("truth.csv", self.truth_csv()),
+        ];
         let mut old_files = Vec::new();
-        for entry in listing {
-            let entry = entry.map_err(|source| RigError::ListDir {
+        if dir.exists() {
+            let listing = std::fs::read_dir(dir).map_err(|source| RigError::ListDir {
                 path: dir.to_path_buf(),
                 source,
             })?;
-            let name = entry.file_name().to_string_lossy().into_owned();
-            if name.ends_with(".mg2") || TRIAL_FILES.contains(&name.as_str()) {
-                old_files.push(name);
+            for entry in listing {
+                let entry = entry.map_err(|source| RigError::ListDir {
+                    path: dir.to_path_buf(),
+                    source,
+                })?;
+                let name = entry.file_name().to_string_lossy().into_owned();
+                if name.ends_with(".mg2") || TRIAL_FILES.contains(&name.as_str()) {
+                    old_files.push(name);
+                }
             }
         }
         old_files.sort();
@@ -154,22 +161,52 @@ impl Trial {
                 });
             }
         }
-        if overwrite {
+        // The whole trial is built in a scratch folder beside its place,
+        // then moved in: a failure half-way leaves no half-made trial.
+        let parent = dir
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(|source| RigError::CreateDir {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+        let scratch = tempfile::Builder::new()
+            .prefix(".magic-simulate.")
+            .tempdir_in(parent)
+            .map_err(|source| RigError::CreateDir {
+                path: parent.to_path_buf(),
+                source,
+            })?;
+        let mut files = Vec::new();
+        for channel in &self.channels {
+            mg2::write_i2(&scratch.path().join(&channel.file_name), &channel.counts)?;
+            files.push(channel.file_name.clone());
+        }
+        for (name, text) in &texts {
+            atomic::write(&scratch.path().join(name), text.as_bytes())?;
+            files.push(name.to_string());
+        }
+        if !dir.exists() {
+            let scratch = scratch.keep();
+            std::fs::rename(&scratch, dir).map_err(|source| {
+                let _ = std::fs::remove_dir_all(&scratch);
+                RigError::CreateDir {
+                    path: dir.to_path_buf(),
+                    source,
+                }
+            })?;
+        } else {
             for name in &old_files {
                 let path = dir.join(name);
                 std::fs::remove_file(&path).map_err(|source| RigError::Remove { path, source })?;
             }
+            for name in &files {
+                let to = dir.join(name);
+                std::fs::rename(scratch.path().join(name), &to)
+                    .map_err(|source| RigError::CreateDir { path: to, source })?;
+            }
         }
-        let mut files = Vec::new();
-        for channel in &self.channels {
-            mg2::write_i2(&dir.join(&channel.file_name), &channel.counts)?;
-            files.push(channel.file_name.clone());
-        }
-        let limit = format!("{}\n", self.record.data_system.arm_encoder_limit);
-        atomic::write(&dir.join("limfr"), limit.as_bytes())?;
-        atomic::write(&dir.join("trial.toml"), self.trial_toml()?.as_bytes())?;
-        atomic::write(&dir.join("truth.csv"), self.truth_csv().as_bytes())?;
-        files.extend(["limfr", "trial.toml", "truth.csv"].map(String::from));
         Ok(TrialSummary {
             dir: dir.to_path_buf(),
             files,

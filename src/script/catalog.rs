@@ -60,7 +60,7 @@ fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
         FrameError::Io {
             source: crate::io::IoError::TooLarge { .. },
             ..
-        } => " (64 bytes for each value the frame-memory limit allows, --max-frame-values)",
+        } => " (text readers take 64 bytes for each value --max-frame-values allows, and at most a fifth of --max-memory)",
         _ => "",
     };
     args::fail::<()>(format!("{e}{hint}")).unwrap_err()
@@ -589,8 +589,17 @@ pub static COMMANDS: &[Command] = &[
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn("armfit", move || -> RhaiResult<Map> {
-                let dir = s.sandbox.borrow().read_path("armfit", ".").or_else(fail)?;
-                let report = crate::armfit::fit_folder(&dir).or_else(|e| fail(format!("armfit: {e}")))?;
+                // Each file through the sandbox: a `limfr` that is a link
+                // out of the data folder is refused, not read.
+                let (limfr, roti) = {
+                    let sandbox = s.sandbox.borrow();
+                    (
+                        sandbox.read_path("armfit", "limfr").or_else(fail)?,
+                        sandbox.read_path("armfit", "roti.mg2").or_else(fail)?,
+                    )
+                };
+                let report = crate::armfit::fit_files(&limfr, &roti, &s.budget())
+                    .or_else(|e| fail(format!("armfit: {e}")))?;
                 let mut m = Map::new();
                 m.insert("omega0".into(), report.omega0_rad_s.into());
                 m.insert("period".into(), report.period_s.into());

@@ -71,6 +71,9 @@ pub fn parse(name: &str, origin: String, text: String, builtin: bool) -> Result<
     })
 }
 
+/// The longest macro or script file read (a few hundred lines is typical).
+pub const MAX_SOURCE_BYTES: u64 = 4 << 20;
+
 /// Every macro visible to a session: user folders first (in the order given,
 /// then those of `MAGIC_MACROS`), then the built-ins; the first of a name wins.
 pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
@@ -88,8 +91,9 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
             if found.iter().any(|m| m.name == name) {
                 continue;
             }
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("cannot read macro '{}': {e}", path.display()))?;
+            // Through the one opener: a FIFO or a huge file is refused unread.
+            let text = crate::io::open::read_text(&path, MAX_SOURCE_BYTES)
+                .map_err(|e| format!("cannot read macro: {e}"))?;
             found.push(parse(&name, path.display().to_string(), text, false)?);
         }
     }

@@ -51,8 +51,10 @@ pub struct Limits {
     pub max_array_size: usize,
     /// Total values held in all frames (`--max-frame-values`).
     pub max_frame_values: usize,
-    /// Wall-clock time for one run (`--timeout`).
+    /// Wall-clock time for one run (`--timeout`), native commands included.
     pub timeout: Duration,
+    /// Bytes one command may allocate for its work (`--max-memory`).
+    pub max_memory: u64,
 }
 
 impl Default for Limits {
@@ -65,6 +67,7 @@ impl Default for Limits {
             max_array_size: 1 << 22,
             max_frame_values: 64 * 1024 * 1024,
             timeout: Duration::from_secs(60),
+            max_memory: crate::budget::DEFAULT_MAX_MEMORY,
         }
     }
 }
@@ -103,6 +106,22 @@ pub struct Shared {
     /// at 0, so this carries the depth of the callers into it.
     outer_call_levels: Cell<usize>,
     run_started: Cell<Instant>,
+    /// `--timeout` and `--max-memory`, for the budget of native commands.
+    timeout: Duration,
+    max_memory: u64,
+    /// Bytes `print` and `debug` wrote in this run.
+    printed: Cell<u64>,
+}
+
+/// Most bytes `print` and `debug` may write in one run: past this a
+/// runaway loop of prints is stopped, as an endless loop is.
+pub const MAX_PRINT_BYTES: u64 = 64 << 20;
+
+impl Shared {
+    /// What a native command may still spend in this run.
+    pub(crate) fn budget(&self) -> crate::budget::Budget {
+        crate::budget::Budget::new(self.run_started.get(), self.timeout, self.max_memory)
+    }
 }
 
 /// A macro's failure, wrapped so the error report can show the call chain.
@@ -150,6 +169,9 @@ impl Session {
             macro_depth: Cell::new(0),
             outer_call_levels: Cell::new(0),
             run_started: Cell::new(Instant::now()),
+            timeout: options.limits.timeout,
+            max_memory: options.limits.max_memory,
+            printed: Cell::new(0),
         });
 
         let mut engine = Engine::new();
@@ -198,6 +220,7 @@ impl Session {
     }
 
     fn push_constants(&mut self) {
+        debug_assert_eq!(CONSTANTS, ["pie", "g"]);
         self.scope.push_constant("pie", std::f64::consts::PI);
         self.scope.push_constant("g", G);
     }
@@ -213,7 +236,12 @@ impl Session {
     }
 
     /// Sets a script variable (`--set NAME=VALUE`).
+    /// The memo's constants (`pie`, `g`) are never replaced: a library
+    /// caller's attempt is ignored, as `--set` refuses it with a message.
     pub fn set_var(&mut self, name: &str, value: Dynamic) {
+        if self.scope.is_constant(name) == Some(true) {
+            return;
+        }
         self.scope.set_or_push(name, value);
     }
 
@@ -270,8 +298,13 @@ impl Session {
 
     /// Compiles a script file.
     pub fn compile_file(&mut self, path: &Path) -> Result<AST, ScriptError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            ScriptError::plain(format!("cannot read script '{}': {e}", path.display()))
+        let text = crate::io::open::read_text(path, macros::MAX_SOURCE_BYTES).map_err(|e| {
+            ScriptError::plain(match e {
+                crate::io::IoError::Read { path, source } => {
+                    format!("cannot read script '{}': {source}", path.display())
+                }
+                other => format!("cannot read script: {other}"),
+            })
         })?;
         self.compile(&path.display().to_string(), &text)
     }
@@ -279,6 +312,9 @@ impl Session {
     /// Runs a compiled script in the shared scope; returns its last value.
     pub fn run_ast(&mut self, ast: &AST) -> Result<Dynamic, ScriptError> {
         self.shared.run_started.set(Instant::now());
+        self.shared.printed.set(0);
+        let budget = self.shared.budget();
+        self.shared.ws.borrow_mut().set_budget(budget);
         self.shared.macro_depth.set(0);
         self.shared.outer_call_levels.set(0);
         let label = ast.source().unwrap_or("<script>").to_string();
@@ -300,6 +336,9 @@ impl Session {
     }
 }
 
+/// The names every script sees as constants.
+pub const CONSTANTS: [&str; 2] = ["pie", "g"];
+
 /// `NAME=VALUE`: VALUE as an integer, a float, `true`/`false`, else a string.
 pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
     let (name, value) = text
@@ -312,6 +351,11 @@ pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
     {
         return Err(format!(
             "error: --set: '{name}' is not a valid variable name"
+        ));
+    }
+    if CONSTANTS.contains(&name) {
+        return Err(format!(
+            "error: --set {name}: `{name}` is one of the memo's constants (pie = π, g = {G} m/s²) and cannot be changed"
         ));
     }
     let value = value.trim();
@@ -456,10 +500,53 @@ fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
     engine.set_max_string_size(limits.max_string_size);
     engine.set_max_array_size(limits.max_array_size);
     engine.set_max_map_size(1 << 16);
+    // `eval` compiles and runs text at run time: each level costs native
+    // stack that the call-depth limit does not see (a self-evaluating string
+    // aborted the process), and scripts never need it.
+    engine.disable_symbol("eval");
+    // `import` would read and run any `.rhai` file, outside the sandbox and
+    // without the macro loader's checks: macros are the way to share code.
+    engine.set_module_resolver(NoImports);
+    {
+        use std::io::Write;
+        let (out, err) = (shared.clone(), shared.clone());
+        let count = |shared: &Shared, text: &str| {
+            let total = shared.printed.get().saturating_add(text.len() as u64 + 1);
+            shared.printed.set(total);
+            total <= MAX_PRINT_BYTES
+        };
+        engine.on_print(move |text| {
+            if count(&out, text) {
+                // A closed stdout is the reader's choice, not a script error.
+                let _ = writeln!(std::io::stdout().lock(), "{text}");
+            }
+        });
+        engine.on_debug(move |text, source, pos| {
+            if count(&err, text) {
+                let place = match (source, pos.line()) {
+                    (Some(s), Some(l)) => format!("{s}:{l}: "),
+                    (None, Some(l)) => format!("line {l}: "),
+                    _ => String::new(),
+                };
+                let _ = writeln!(std::io::stderr().lock(), "{place}{text}");
+            }
+        });
+    }
     let shared = shared.clone();
     let timeout = limits.timeout;
+    // Checked every 256 operations: one operation may be a slow native
+    // command, so 4096 of them could run far past the limit.
     engine.on_progress(move |ops| {
-        if ops % 4096 == 0 && shared.run_started.get().elapsed() > timeout {
+        if shared.printed.get() > MAX_PRINT_BYTES {
+            return Some(
+                format!(
+                    "it printed more than {} MB (the print and debug output limit)",
+                    MAX_PRINT_BYTES >> 20
+                )
+                .into(),
+            );
+        }
+        if ops % 256 == 0 && shared.run_started.get().elapsed() > timeout {
             Some(
                 format!(
                     "it ran longer than the time limit of {} s (--timeout)",
@@ -471,6 +558,28 @@ fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
             None
         }
     });
+}
+
+/// The module resolver: refuses every `import` with a message saying why.
+struct NoImports;
+
+impl rhai::ModuleResolver for NoImports {
+    fn resolve(
+        &self,
+        _engine: &Engine,
+        _source: Option<&str>,
+        path: &str,
+        pos: Position,
+    ) -> Result<rhai::Shared<rhai::Module>, Box<EvalAltResult>> {
+        Err(Box::new(EvalAltResult::ErrorRuntime(
+            format!(
+                "import \"{}\": modules are disabled (a module could be read from anywhere); put shared code in a macro in a --macros folder",
+                path.escape_debug()
+            )
+            .into(),
+            pos,
+        )))
+    }
 }
 
 /// Makes `name(a, b)` call the macro: custom syntax, so that the macro's body

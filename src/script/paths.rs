@@ -70,6 +70,11 @@ impl Sandbox {
                 self.out_dir.display()
             )
         };
+        if name.ends_with('/') || name.ends_with(std::path::MAIN_SEPARATOR) {
+            return Err(format!(
+                "{command}: '{name}' names a folder; give a file name"
+            ));
+        }
         if Path::new(name).is_absolute()
             || Path::new(name)
                 .components()
@@ -99,6 +104,54 @@ impl Sandbox {
         }
         Ok(target)
     }
+}
+
+/// Checks an output file named on the command line (`--dump-csv`, a
+/// journal, a summary): it may not lie in the data folder or a macro folder
+/// (it would replace a recording or a macro), nor be a link or a folder.
+/// The parent folder is created. Relative paths are the user's own, taken
+/// from the working folder.
+pub fn check_cli_output(
+    flag: &str,
+    path: &Path,
+    protected: &[PathBuf],
+    allow_any: bool,
+) -> Result<(), String> {
+    let shown = path.display().to_string().escape_debug().to_string();
+    if path.as_os_str().is_empty() || path.to_string_lossy().ends_with('/') {
+        return Err(format!(
+            "error: {flag} '{shown}' names a folder; give a file name"
+        ));
+    }
+    if let Ok(meta) = std::fs::symlink_metadata(path) {
+        if meta.file_type().is_symlink() {
+            return Err(format!(
+                "error: {flag} '{shown}' is a symbolic link; magic does not write through links"
+            ));
+        }
+        if meta.is_dir() {
+            return Err(format!(
+                "error: {flag} '{shown}' is a folder; give a file name"
+            ));
+        }
+    }
+    if !allow_any {
+        let target = resolve_lenient(path);
+        for root in protected {
+            let root_real = resolve_lenient(root);
+            if target.starts_with(&root_real) {
+                return Err(format!(
+                    "error: {flag} '{shown}' lies inside '{}', a folder magic reads from; outputs never go there (choose a file under --out, or use --allow-any-path)",
+                    root.display()
+                ));
+            }
+        }
+    }
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("error: {flag}: cannot create '{}': {e}", parent.display()))?;
+    }
+    Ok(())
 }
 
 /// `path` with symbolic links and `..` resolved as far as it exists, the

@@ -157,6 +157,7 @@ fn quick(shared: &Shared, values: &[Dynamic]) -> RhaiResult<String> {
     {
         let ws = shared.ws.borrow();
         for (i, &f) in frames.iter().enumerate() {
+            check_room(shared, C, &fig, ws.range().len())?;
             let (x, y) = frame_xy(&ws, C, f).or_else(fail)?;
             let s = if i == 0 && frames.len() > 1 {
                 Series::triangles(format!("measured (frame {f})"), x, y)
@@ -171,7 +172,30 @@ fn quick(shared: &Shared, values: &[Dynamic]) -> RhaiResult<String> {
     save_figure(shared, C, &fig, &name)
 }
 
+/// Most series one figure holds (a legend of more is unreadable anyway).
+pub const MAX_SERIES: usize = 64;
+
+/// Refuses a series that would make the figure too big: more than
+/// [`MAX_SERIES`], or more points (16 bytes each) than `--max-memory`.
+fn check_room(shared: &Shared, command: &str, fig: &Figure, new_points: usize) -> RhaiResult<()> {
+    if fig.series.len() >= MAX_SERIES {
+        return fail(format!(
+            "{command}: the figure already holds {MAX_SERIES} series, the most a figure may"
+        ));
+    }
+    let held: usize = fig.series.iter().map(|s| s.x.len()).sum();
+    let bytes = (held as u64 + new_points as u64).saturating_mul(16);
+    shared
+        .budget()
+        .check_bytes("the figure's series", bytes)
+        .or_else(|e| fail(format!("{command}: {e}")))
+}
+
 fn save_figure(shared: &Shared, command: &str, fig: &Figure, name: &str) -> RhaiResult<String> {
+    shared
+        .budget()
+        .check_time()
+        .or_else(|e| fail(format!("{command}: {e}")))?;
     let path = shared
         .sandbox
         .borrow()
@@ -192,6 +216,12 @@ fn add_series(
     let frame = args::frame(command, "the frame", values[1])?;
     let style = style(command, &args::text(command, "the style", values[2])?)?;
     let label = args::text(command, "the label", values[3])?;
+    check_room(
+        shared,
+        command,
+        &fig.0.borrow(),
+        shared.ws.borrow().range().len(),
+    )?;
     let (x, y) = frame_xy(&shared.ws.borrow(), command, frame).or_else(fail)?;
     let mut s = Series::new(label, x, y, style);
     if right {
@@ -211,6 +241,7 @@ fn add_spectrum(
     let frame = args::frame(C, "the frame", values[1])?;
     let style = style(C, &args::text(C, "the style", values[2])?)?;
     let label = args::text(C, "the label", values[3])?;
+    check_room(shared, C, &fig.0.borrow(), shared.ws.borrow().range().len())?;
     let mut s = frame_spectrum(&shared.ws.borrow(), C, frame).or_else(fail)?;
     if let Some((cutoff, factor)) = scale {
         s = s
