@@ -32,6 +32,9 @@ fn snapshot(root: &Path) -> Snapshot {
             } else if meta.is_dir() {
                 into.insert(name, "folder".into());
                 walk(root, &path, into);
+            } else if !meta.is_file() {
+                // A FIFO or device: opening it to hash would wait for ever.
+                into.insert(name, format!("special file {:?}", meta.file_type()));
             } else {
                 into.insert(name, hash_file(&path));
             }
@@ -807,3 +810,7 @@ fn the_snapshot_sees_every_kind_of_change() {
     std::os::unix::fs::symlink("limfr", data.join("link")).unwrap();
     assert_ne!(snapshot(&data), before, "a retargeted link");
 }
+
+// Issue 9: the holes an attacker and a careless user found.
+#[path = "bad_input/holes.rs"]
+mod holes;

@@ -89,7 +89,7 @@ pub fn main() -> ExitCode {
 fn list_macros(args: MacroArgs) -> Result<(), String> {
     let mut dirs = args.macro_dirs;
     dirs.extend(crate::script::macros::env_dirs());
-    let defs = crate::script::macros::load(&dirs)?;
+    let defs = crate::script::macros::load(&dirs).map_err(|e| format!("error: {e}"))?;
     let width = defs
         .iter()
         .map(|d| d.name.len() + d.params.join(" ").len() + 1)
