@@ -4,6 +4,7 @@
 
 pub mod armfit;
 pub mod batch;
+pub mod classic;
 pub mod cli;
 pub mod dsp;
 pub mod frames;

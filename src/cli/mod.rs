@@ -2,6 +2,7 @@
 //! Nothing here computes; every subcommand is a thin call into a module.
 
 mod batch;
+mod classic;
 mod paper;
 mod repl;
 mod run;
@@ -36,6 +37,10 @@ enum Command {
     Macros(MacroArgs),
     /// List every script command, or show one in full.
     Help(HelpArgs),
+    /// Print (or write) the Rhai equivalent of a MAGIC line-syntax file (.mac).
+    Translate(classic::TranslateArgs),
+    /// Run two scripts or macros (either syntax) on one trial; report each frame's largest difference.
+    Compare(classic::CompareArgs),
 }
 
 #[derive(Args)]
@@ -69,6 +74,8 @@ pub fn main() -> ExitCode {
         Command::Paper(args) => paper::paper(args),
         Command::Macros(args) => list_macros(args),
         Command::Help(args) => help(args),
+        Command::Translate(args) => classic::translate(args),
+        Command::Compare(args) => classic::compare(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

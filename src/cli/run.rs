@@ -8,8 +8,11 @@ use std::time::Duration;
 
 #[derive(Args)]
 pub struct RunArgs {
-    /// The script to run.
+    /// The script to run (.rhai, or .mac for MAGIC's line syntax).
     pub script: PathBuf,
+    /// The script's syntax, when its extension does not say (.mac is magic).
+    #[arg(long, value_enum, value_name = "SYNTAX")]
+    pub syntax: Option<crate::classic::Syntax>,
     /// The trial folder: relative names in readi2/read resolve here.
     #[arg(long, default_value = ".")]
     pub data: PathBuf,
@@ -93,7 +96,9 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         let (name, value) = crate::script::parse_assignment(assignment)?;
         session.set_var(name, value);
     }
-    let value = session.run_file(&args.script).map_err(|e| e.to_string())?;
+    let ast = crate::classic::compile_file(&mut session, &args.script, args.syntax)
+        .map_err(|e| e.to_string())?;
+    let value = session.run_ast(&ast).map_err(|e| e.to_string())?;
     if !value.is_unit() {
         print_value(&value);
     }

@@ -628,6 +628,20 @@ pub fn find(name: &str) -> Option<&'static Command> {
     COMMANDS.iter().find(|c| c.name == name)
 }
 
+/// Every command name, from the table and from the plotting list
+/// (`plotting::PLOT_COMMANDS`, kept apart until the tables are one).
+pub fn command_names() -> impl Iterator<Item = &'static str> {
+    let plot = super::plotting::PLOT_COMMANDS
+        .iter()
+        .map(|(sig, _)| sig.split('(').next().unwrap_or(sig).trim());
+    COMMANDS.iter().map(|c| c.name).chain(plot)
+}
+
+/// Whether `name` is a command of either list.
+pub fn is_command(name: &str) -> bool {
+    command_names().any(|n| n == name)
+}
+
 /// `docs/commands.md`, generated from the table.
 pub fn markdown() -> String {
     let mut out = String::from(

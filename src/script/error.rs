@@ -182,6 +182,13 @@ fn locate(file: &str, pos: Position) -> Option<Location> {
     })
 }
 
+/// The `.mac` place and line behind a place in translated Rhai, if any.
+fn classic_place(loc: &Location, sources: &HashMap<String, String>) -> Option<(Location, String)> {
+    let text = sources.get(&loc.file)?;
+    let (file, line, column, source) = crate::classic::linemap::remap(text, loc.line, loc.column)?;
+    Some((Location { file, line, column }, source))
+}
+
 fn build(
     message: String,
     location: Option<Location>,
@@ -189,12 +196,30 @@ fn build(
     sources: &HashMap<String, String>,
 ) -> ScriptError {
     let mut rendered = format!("error: {message}");
+    // A place in Rhai translated from a `.mac` file names the `.mac` line.
+    let (location, excerpt) = match location {
+        Some(loc) => match classic_place(&loc, sources) {
+            Some((place, text)) => (Some(place), Some(text)),
+            None => {
+                let text = sources
+                    .get(&loc.file)
+                    .and_then(|s| s.lines().nth(loc.line - 1))
+                    .map(str::to_string);
+                (Some(loc), text)
+            }
+        },
+        None => (None, None),
+    };
+    let trace: Vec<(String, Option<Location>)> = trace
+        .into_iter()
+        .map(|(what, from)| {
+            let from = from.map(|l| classic_place(&l, sources).map_or(l, |(p, _)| p));
+            (what, from)
+        })
+        .collect();
     if let Some(loc) = &location {
         rendered.push_str(&format!("\n  --> {loc}"));
-        if let Some(line) = sources
-            .get(&loc.file)
-            .and_then(|s| s.lines().nth(loc.line - 1))
-        {
+        if let Some(line) = excerpt {
             let number = loc.line.to_string();
             let pad = " ".repeat(number.len());
             rendered.push_str(&format!(

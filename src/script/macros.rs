@@ -3,7 +3,9 @@
 //!
 //! A macro is a `.rhai` file whose first code line is a comment in MAGIC's
 //! own form, `// macro accs freq`, naming the macro (the file's stem) and
-//! its parameters; the next comment line is its one-line summary.
+//! its parameters; the next comment line is its one-line summary. A `.mac`
+//! file is MAGIC's line syntax (`crate::classic`): it may hold several
+//! macros, `macro NAME …` to `end NAME`, translated to Rhai at load.
 
 use std::path::{Path, PathBuf};
 
@@ -75,21 +77,58 @@ pub fn parse(name: &str, origin: String, text: String, builtin: bool) -> Result<
 /// then those of `MAGIC_MACROS`), then the built-ins; the first of a name wins.
 pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
     let mut found: Vec<MacroDef> = Vec::new();
+    // Classic files: label, text, parsed file, (macro index, index in found).
+    type Pending = (
+        String,
+        String,
+        crate::classic::ClassicFile,
+        Vec<(usize, usize)>,
+    );
+    let mut classic: Vec<Pending> = Vec::new();
     for dir in user_dirs {
         let entries = std::fs::read_dir(dir)
             .map_err(|e| format!("cannot read macro folder '{}': {e}", dir.display()))?;
         let mut paths: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "rhai"))
+            .filter(|p| {
+                p.extension().is_some_and(|x| x == "rhai") || crate::classic::is_classic_path(p)
+            })
             .collect();
         paths.sort();
         for path in paths {
+            if crate::classic::is_classic_path(&path) {
+                // MAGIC line syntax: any number of macros a file, translated
+                // below, once every macro's name is known.
+                let text = read_macro_text(&path).map_err(|e| format!("macro file: {e}"))?;
+                let label = path.display().to_string();
+                let Some(file) = crate::classic::parse_macro_file(&label, &text)
+                    .map_err(|e| strip_error(e.rendered))?
+                else {
+                    continue;
+                };
+                let mut wanted = Vec::new();
+                for (i, m) in file.macros.iter().enumerate() {
+                    if found.iter().any(|d| d.name == m.name) {
+                        continue;
+                    }
+                    wanted.push((i, found.len()));
+                    found.push(MacroDef {
+                        name: m.name.clone(),
+                        params: m.params.clone(),
+                        summary: m.summary.clone(),
+                        origin: format!("{label} (macro {})", m.name),
+                        text: String::new(),
+                        builtin: false,
+                    });
+                }
+                classic.push((label, text, file, wanted));
+                continue;
+            }
             let name = stem(&path);
             if found.iter().any(|m| m.name == name) {
                 continue;
             }
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("cannot read macro '{}': {e}", path.display()))?;
+            let text = read_macro_text(&path).map_err(|e| format!("macro file: {e}"))?;
             found.push(parse(&name, path.display().to_string(), text, false)?);
         }
     }
@@ -104,8 +143,36 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
             true,
         )?);
     }
+    let known = crate::classic::signatures(&found);
+    for (label, text, file, wanted) in classic {
+        for (i, at) in wanted {
+            found[at].text =
+                crate::classic::macro_runtime_text(&file.macros[i], &label, &text, &known)
+                    .map_err(|e| strip_error(e.rendered))?;
+        }
+    }
     check_names_are_not_variables(&found)?;
     Ok(found)
+}
+
+/// The longest macro file read: far more than any macro, and a guard
+/// against a folder holding something else.
+pub const MAX_MACRO_BYTES: u64 = 4 << 20;
+
+/// A macro or script file's text, read through the bounded reader (at most
+/// [`MAX_MACRO_BYTES`], UTF-8); the error names the file.
+pub fn read_macro_text(path: &Path) -> Result<String, String> {
+    crate::io::read_bounded(path, MAX_MACRO_BYTES)
+        .and_then(|bytes| crate::io::utf8_text(path, bytes))
+        .map_err(|e| e.to_string())
+}
+
+/// A rendered error without its leading `error: `, which the caller adds.
+fn strip_error(rendered: String) -> String {
+    rendered
+        .strip_prefix("error: ")
+        .map(str::to_string)
+        .unwrap_or(rendered)
 }
 
 /// A macro's name becomes call syntax in every script, so a macro named like

@@ -1,0 +1,172 @@
+//! MAGIC's own line syntax (`.mac` files): old macros run as they were
+//! written. A second front end, not a second engine: `syntax` reads lines
+//! into an AST, `program` nests loops and checks labels, `translate` writes
+//! Rhai that calls the same registered commands and macros, and
+//! `linemap` carries every Rhai place back to the `.mac` line and column.
+//! `magic run X.mac`, macro folders holding `.mac` files and
+//! `magic translate` all go through [`translate`]; `compare` runs two
+//! scripts of either syntax on one trial and reports where frames differ.
+//! The grammar and each command's classic form: `docs/classic-syntax.md`.
+
+pub mod compare;
+pub mod linemap;
+pub mod program;
+pub mod syntax;
+pub mod translate;
+
+pub use program::ClassicFile;
+pub use translate::{MacroSig, Translation};
+
+use crate::script::{ScriptError, Session};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Which front end reads a script.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Syntax {
+    /// Rhai, the project's own script language.
+    Rhai,
+    /// MAGIC's line syntax, as in the memo's Appendix A.
+    Magic,
+}
+
+impl Syntax {
+    /// The syntax asked for, else MAGIC's for a `.mac` file, else Rhai.
+    pub fn of(path: &Path, forced: Option<Syntax>) -> Syntax {
+        forced.unwrap_or(if is_classic_path(path) {
+            Syntax::Magic
+        } else {
+            Syntax::Rhai
+        })
+    }
+}
+
+/// Whether a file's name marks it as MAGIC line syntax (`.mac`).
+pub fn is_classic_path(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("mac"))
+}
+
+/// A syntax error in a classic file, rendered like a Rhai one: message,
+/// `file:line:col`, the line and a caret.
+pub fn syntax_error(e: &syntax::SyntaxError, label: &str, text: &str) -> ScriptError {
+    let mut sources = HashMap::new();
+    sources.insert(label.to_string(), text.to_string());
+    ScriptError::syntax_at(e.message.clone(), label, e.pos.line, e.pos.col, &sources)
+}
+
+/// The signatures of a session's macros, for translation.
+pub fn signatures(defs: &[crate::script::MacroDef]) -> Vec<MacroSig> {
+    defs.iter()
+        .map(|d| MacroSig {
+            name: d.name.clone(),
+            params: d.params.clone(),
+        })
+        .collect()
+}
+
+/// Parses a classic file of a macro folder. `None` when it defines no
+/// macro (a drive script kept beside the macros); a file holding both
+/// macros and statements outside them is an error.
+pub fn parse_macro_file(label: &str, text: &str) -> Result<Option<ClassicFile>, ScriptError> {
+    let file = program::parse_file(text).map_err(|e| syntax_error(&e, label, text))?;
+    if file.macros.is_empty() {
+        return Ok(None);
+    }
+    if let Some(line) = file.first_script_line() {
+        let e = syntax::SyntaxError {
+            message: "a macro file holds only macros (`macro NAME` … `end NAME`) and comments: this line is outside every macro".into(),
+            pos: syntax::Pos {
+                line: line.number,
+                col: 1,
+            },
+        };
+        return Err(syntax_error(&e, label, text));
+    }
+    Ok(Some(file))
+}
+
+/// The text a session compiles for macro `m` of a classic file.
+pub fn macro_runtime_text(
+    m: &program::ClassicMacro,
+    label: &str,
+    text: &str,
+    known: &[MacroSig],
+) -> Result<String, ScriptError> {
+    let t = translate::translate_macro(m, known).map_err(|e| syntax_error(&e, label, text))?;
+    Ok(t.runtime_text(label, text))
+}
+
+/// Compiles a script file in the session in its syntax (`.mac` or
+/// `--syntax magic`: translated first, with the session's macros known).
+pub fn compile_file(
+    session: &mut Session,
+    path: &Path,
+    forced: Option<Syntax>,
+) -> Result<rhai::AST, ScriptError> {
+    if Syntax::of(path, forced) == Syntax::Rhai {
+        return session.compile_file(path);
+    }
+    let label = path.display().to_string();
+    let text = crate::script::macros::read_macro_text(path)
+        .map_err(|e| ScriptError::plain(format!("script: {e}")))?;
+    let runtime = script_runtime_text(&label, &text, &signatures(session.macros()))?;
+    session.compile(&label, &runtime)
+}
+
+/// A classic script's text as a session compiles it (macros known).
+pub fn script_runtime_text(
+    label: &str,
+    text: &str,
+    known: &[MacroSig],
+) -> Result<String, ScriptError> {
+    let file = program::parse_file(text).map_err(|e| syntax_error(&e, label, text))?;
+    if let Some(m) = file.macros.first() {
+        let e = syntax::SyntaxError {
+            message: format!(
+                "a script cannot define macros: put macro {} in a file of a macro folder (--macros) and call it from here",
+                m.name
+            ),
+            pos: syntax::Pos {
+                line: m.header.number,
+                col: 1,
+            },
+        };
+        return Err(syntax_error(&e, label, text));
+    }
+    let t = translate::translate_script(&file, known).map_err(|e| syntax_error(&e, label, text))?;
+    Ok(t.runtime_text(label, text))
+}
+
+/// `magic translate`: the Rhai equivalent of a classic file, as files:
+/// (name, text) for each macro (`NAME.rhai`) and, when the file has
+/// statements outside its macros, the script (`STEM.rhai`). Macros of
+/// `known` and of the file itself may be called.
+pub fn translate_file(
+    label: &str,
+    stem: &str,
+    text: &str,
+    known: &[MacroSig],
+) -> Result<Vec<(String, String)>, ScriptError> {
+    let file = program::parse_file(text).map_err(|e| syntax_error(&e, label, text))?;
+    let mut sigs: Vec<MacroSig> = file
+        .macros
+        .iter()
+        .map(|m| MacroSig {
+            name: m.name.clone(),
+            params: m.params.clone(),
+        })
+        .collect();
+    sigs.extend(known.iter().cloned());
+    let mut out = Vec::new();
+    for m in &file.macros {
+        let t = translate::translate_macro(m, &sigs).map_err(|e| syntax_error(&e, label, text))?;
+        out.push((format!("{}.rhai", m.name), t.text));
+    }
+    if file.has_script() || file.macros.is_empty() {
+        let t =
+            translate::translate_script(&file, &sigs).map_err(|e| syntax_error(&e, label, text))?;
+        out.push((format!("{stem}.rhai"), t.text));
+    }
+    Ok(out)
+}

@@ -1,0 +1,163 @@
+//! `magic translate` (a `.mac` file's Rhai equivalent) and `magic compare`
+//! (two scripts of either syntax on one trial, frame by frame).
+
+use super::run::{check_folders, parse_frame_list, LimitArgs};
+use crate::classic::{self, Syntax};
+use crate::script::{Session, SessionOptions};
+use clap::Args;
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct TranslateArgs {
+    /// The MAGIC line-syntax file (.mac) to translate.
+    pub file: PathBuf,
+    /// Macro folders whose macros the file calls (searched before the built-ins).
+    #[arg(long = "macros", value_name = "DIR")]
+    pub macro_dirs: Vec<PathBuf>,
+    /// Write one NAME.rhai a macro (and STEM.rhai for a script) into DIR
+    /// instead of printing them.
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
+}
+
+pub fn translate(args: TranslateArgs) -> Result<(), String> {
+    let label = args.file.display().to_string();
+    let text =
+        crate::script::macros::read_macro_text(&args.file).map_err(|e| format!("error: {e}"))?;
+    let mut dirs = args.macro_dirs.clone();
+    dirs.extend(crate::script::macros::env_dirs());
+    let defs = crate::script::macros::load(&dirs).map_err(|e| format!("error: {e}"))?;
+    let stem = args
+        .file
+        .file_stem()
+        .map_or("script".to_string(), |s| s.to_string_lossy().into_owned());
+    let files = classic::translate_file(&label, &stem, &text, &classic::signatures(&defs))
+        .map_err(|e| e.to_string())?;
+    match &args.out_dir {
+        None => {
+            for (i, (name, body)) in files.iter().enumerate() {
+                if files.len() > 1 {
+                    if i > 0 {
+                        println!();
+                    }
+                    println!("// ==== {name} ====");
+                }
+                print!("{body}");
+            }
+        }
+        Some(dir) => {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("error: cannot create '{}': {e}", dir.display()))?;
+            for (name, body) in &files {
+                let path = dir.join(name);
+                crate::io::atomic::write(&path, body.as_bytes())
+                    .map_err(|e| format!("error: {e}"))?;
+                println!("{}", path.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct CompareArgs {
+    /// The first script or macro call file (.rhai or .mac).
+    pub a: PathBuf,
+    /// The second (.rhai or .mac).
+    pub b: PathBuf,
+    /// The trial folder both run on.
+    #[arg(long, default_value = ".")]
+    pub data: PathBuf,
+    /// Outputs: A's go to OUT/a, B's to OUT/b.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Extra macro folder, searched before the built-ins (repeatable).
+    #[arg(long = "macros", value_name = "DIR")]
+    pub macro_dirs: Vec<PathBuf>,
+    /// Define a variable before each script runs (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Frames to compare, e.g. 1-40 (default: every frame either wrote).
+    #[arg(long, value_name = "FRAMES")]
+    pub frames: Option<String>,
+    /// Largest difference counted as the same, relative to the frame's
+    /// largest |value| (absolute below 1).
+    #[arg(long, default_value_t = 1e-9)]
+    pub tolerance: f64,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+pub fn compare(args: CompareArgs) -> Result<(), String> {
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        return Err(format!(
+            "error: --tolerance must be a number of at least 0, found {}",
+            args.tolerance
+        ));
+    }
+    let frames = args.frames.as_deref().map(parse_frame_list).transpose()?;
+    let a = run_one(&args, &args.a, "a")?;
+    let b = run_one(&args, &args.b, "b")?;
+    let diffs = classic::compare::compare(&a.workspace(), &b.workspace(), frames.as_deref());
+    print!(
+        "{}",
+        classic::compare::report(
+            &args.a.display().to_string(),
+            &args.b.display().to_string(),
+            &diffs,
+            args.tolerance
+        )
+    );
+    let departing = variable_departures(&a, &b, args.tolerance);
+    if !departing.is_empty() {
+        println!("variables that differ:");
+        for line in departing {
+            println!("  {line}");
+        }
+    }
+    Ok(())
+}
+
+fn run_one(args: &CompareArgs, script: &Path, side: &str) -> Result<Session, String> {
+    let out = args.out.join(side);
+    check_folders(&args.data, &out, args.limits.allow_any_path)?;
+    let options = SessionOptions {
+        data_dir: args.data.clone(),
+        out_dir: out,
+        macro_dirs: args.macro_dirs.clone(),
+        allow_any_path: args.limits.allow_any_path,
+        limits: args.limits.limits()?,
+    };
+    let mut session = Session::new(options).map_err(|e| e.to_string())?;
+    for assignment in &args.set {
+        let (name, value) = crate::script::parse_assignment(assignment)?;
+        session.set_var(name, value);
+    }
+    let ast =
+        classic::compile_file(&mut session, script, None::<Syntax>).map_err(|e| e.to_string())?;
+    let _ = session.run_ast(&ast).map_err(|e| e.to_string())?;
+    Ok(session)
+}
+
+/// Numeric variables both runs set whose values differ.
+fn variable_departures(a: &Session, b: &Session, tolerance: f64) -> Vec<String> {
+    let number = |v: rhai::Dynamic| -> Option<f64> {
+        v.as_float()
+            .ok()
+            .or_else(|| v.as_int().ok().map(|i| i as f64))
+    };
+    let mut names = a.var_names();
+    names.sort();
+    names.dedup();
+    let mut out = Vec::new();
+    for name in names {
+        let (Some(x), Some(y)) = (a.var(&name).and_then(number), b.var(&name).and_then(number))
+        else {
+            continue;
+        };
+        if (x - y).abs() > tolerance * x.abs().max(1.0) {
+            out.push(format!("{name}: A {x} B {y}"));
+        }
+    }
+    out
+}
