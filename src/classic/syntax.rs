@@ -380,7 +380,7 @@ fn parse_stmt(cur: &mut Cursor) -> Result<Stmt, SyntaxError> {
         cur.i += 1;
         let expr = parse_whole_expr(cur, true)?;
         return Ok(Stmt::Assign {
-            name: word,
+            name: word.to_ascii_lowercase(),
             pos,
             expr,
         });
@@ -397,10 +397,10 @@ fn parse_stmt(cur: &mut Cursor) -> Result<Stmt, SyntaxError> {
             let mut params = Vec::new();
             for (p, ppos) in &words[1..] {
                 check_name(p, "parameter", *ppos)?;
-                if params.contains(p) {
+                if params.contains(&p.to_ascii_lowercase()) {
                     return err(format!("parameter `{p}` is named twice"), *ppos);
                 }
-                params.push(p.clone());
+                params.push(p.to_ascii_lowercase());
             }
             Ok(Stmt::Macro {
                 name: name.to_ascii_lowercase(),
@@ -517,7 +517,7 @@ fn parse_do(cur: &mut Cursor, pos: Pos) -> Result<Stmt, SyntaxError> {
     Ok(Stmt::Do {
         label: label.to_ascii_lowercase(),
         label_pos: *label_pos,
-        var: var.clone(),
+        var: var.to_ascii_lowercase(),
         var_pos: *var_pos,
         from: exprs.next().expect("checked"),
         to: exprs.next().expect("checked"),
@@ -782,13 +782,16 @@ impl ExprParser<'_, '_> {
                     self.cur.i += 1;
                     check_name(&name, "array", pos)?;
                     return Ok(Expr::Elem {
-                        array: name,
+                        array: name.to_ascii_lowercase(),
                         index: Box::new(index),
                         pos,
                     });
                 }
                 check_name(&name, "variable", pos)?;
-                Ok(Expr::Var { name, pos })
+                Ok(Expr::Var {
+                    name: name.to_ascii_lowercase(),
+                    pos,
+                })
             }
             Some(c) => err(format!("`{c}` cannot start a value"), pos),
         }

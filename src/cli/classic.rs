@@ -71,9 +71,16 @@ pub struct CompareArgs {
     /// Outputs: A's go to OUT/a, B's to OUT/b.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// Extra macro folder, searched before the built-ins (repeatable).
+    /// Extra macro folder for both runs, searched before the built-ins (repeatable).
     #[arg(long = "macros", value_name = "DIR")]
     pub macro_dirs: Vec<PathBuf>,
+    /// A macro folder for A alone, searched before --macros (repeatable):
+    /// the original macros, say.
+    #[arg(long = "macros-a", value_name = "DIR")]
+    pub macro_dirs_a: Vec<PathBuf>,
+    /// A macro folder for B alone (the port), searched before --macros.
+    #[arg(long = "macros-b", value_name = "DIR")]
+    pub macro_dirs_b: Vec<PathBuf>,
     /// Define a variable before each script runs (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -96,8 +103,8 @@ pub fn compare(args: CompareArgs) -> Result<(), String> {
         ));
     }
     let frames = args.frames.as_deref().map(parse_frame_list).transpose()?;
-    let a = run_one(&args, &args.a, "a")?;
-    let b = run_one(&args, &args.b, "b")?;
+    let a = run_one(&args, &args.a, "a", &args.macro_dirs_a)?;
+    let b = run_one(&args, &args.b, "b", &args.macro_dirs_b)?;
     let diffs = classic::compare::compare(&a.workspace(), &b.workspace(), frames.as_deref());
     print!(
         "{}",
@@ -118,13 +125,20 @@ pub fn compare(args: CompareArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn run_one(args: &CompareArgs, script: &Path, side: &str) -> Result<Session, String> {
+fn run_one(
+    args: &CompareArgs,
+    script: &Path,
+    side: &str,
+    own_macros: &[PathBuf],
+) -> Result<Session, String> {
     let out = args.out.join(side);
+    let mut macro_dirs = own_macros.to_vec();
+    macro_dirs.extend(args.macro_dirs.iter().cloned());
     check_folders(&args.data, &out, args.limits.allow_any_path)?;
     let options = SessionOptions {
         data_dir: args.data.clone(),
         out_dir: out,
-        macro_dirs: args.macro_dirs.clone(),
+        macro_dirs,
         allow_any_path: args.limits.allow_any_path,
         limits: args.limits.limits()?,
     };
