@@ -583,7 +583,7 @@ w = -1*arr(1)/2 + 2*3
     assert_eq!(num(&s, "z"), 3.5);
     assert_eq!(num(&s, "w"), 5.5);
     // A Rhai script calls a classic macro and sees what it set.
-    s.run_source("r.rhai", "fact(4); let g4 = f * 2;").unwrap();
+    let _ = s.run_source("r.rhai", "fact(4); let g4 = f * 2;").unwrap();
     assert_eq!(num(&s, "g4"), 48.0);
     let _ = std::fs::remove_dir_all(&dir);
 }
