@@ -35,15 +35,17 @@ pub fn translate(args: TranslateArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     match &args.out_dir {
         None => {
+            let mut text = String::new();
             for (i, (name, body)) in files.iter().enumerate() {
                 if files.len() > 1 {
                     if i > 0 {
-                        println!();
+                        text.push('\n');
                     }
-                    println!("// ==== {name} ====");
+                    text.push_str(&format!("// ==== {name} ====\n"));
                 }
-                print!("{body}");
+                text.push_str(body);
             }
+            print_out(&text);
         }
         Some(dir) => {
             std::fs::create_dir_all(dir)
@@ -106,23 +108,27 @@ pub fn compare(args: CompareArgs) -> Result<(), String> {
     let a = run_one(&args, &args.a, "a", &args.macro_dirs_a)?;
     let b = run_one(&args, &args.b, "b", &args.macro_dirs_b)?;
     let diffs = classic::compare::compare(&a.workspace(), &b.workspace(), frames.as_deref());
-    print!(
-        "{}",
-        classic::compare::report(
-            &args.a.display().to_string(),
-            &args.b.display().to_string(),
-            &diffs,
-            args.tolerance
-        )
+    let mut text = classic::compare::report(
+        &args.a.display().to_string(),
+        &args.b.display().to_string(),
+        &diffs,
+        args.tolerance,
     );
     let departing = variable_departures(&a, &b, args.tolerance);
     if !departing.is_empty() {
-        println!("variables that differ:");
+        text.push_str("variables that differ:\n");
         for line in departing {
-            println!("  {line}");
+            text.push_str(&format!("  {line}\n"));
         }
     }
+    print_out(&text);
     Ok(())
+}
+
+/// Prints to standard output; a closed pipe (`| head`) is not an error.
+fn print_out(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
 }
 
 fn run_one(
