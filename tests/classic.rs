@@ -681,3 +681,60 @@ fn errors_name_the_mac_file_line_and_column_with_a_caret() {
     assert!(e.contains("a script cannot define macros"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Mutated classic files never panic the reader or the translator, and
+/// whatever translates compiles as Rhai: every mistake is the reader's own
+/// located error, never a confusing one from the Rhai parser.
+#[test]
+fn mutated_files_give_located_errors_and_translations_that_compile() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+    let mut session = Session::new(SessionOptions::default()).unwrap();
+    let known = classic::signatures(session.macros());
+    let seeds = [
+        LAB_MAC,
+        DRIVE_MAC,
+        "macro f n\nx = 1\nagain: if n-1 d d m\nm: x = x*n\nn = n-1\nif 0 e again e\ne: exit\nd: continue\nend f\n",
+        "macro s\ndo 5 k 10 1 -3\ntotal = total + k\nif k-4 5 q 5\nq: exit\n5: continue\nend s\n",
+        "point 1 4\nread,1,'four'\nexamine 1 m lo hi sd n\nfrar 1 arr\ny=arr(2)+arr(4)*3-6/4\n",
+    ];
+    let alphabet: Vec<char> = " \t,'!:()*/+-=.0123456789aenxz\n".chars().collect();
+    let (mut translated, mut refused) = (0, 0);
+    for round in 0..3000 {
+        let mut text: Vec<char> = seeds[round % seeds.len()].chars().collect();
+        for _ in 0..rng.gen_range(1..4) {
+            let at = rng.gen_range(0..text.len());
+            match rng.gen_range(0..3) {
+                0 => {
+                    text.remove(at);
+                }
+                1 => text.insert(at, alphabet[rng.gen_range(0..alphabet.len())]),
+                _ => text[at] = alphabet[rng.gen_range(0..alphabet.len())],
+            }
+        }
+        let text: String = text.into_iter().collect();
+        match classic::translate_file("m.mac", "m", &text, &known) {
+            Err(e) => {
+                refused += 1;
+                let loc = e
+                    .location
+                    .as_ref()
+                    .unwrap_or_else(|| panic!("{text:?}: {e}"));
+                assert_eq!(loc.file, "m.mac");
+                assert!(e.rendered.contains(" | "), "no excerpt: {}", e.rendered);
+            }
+            Ok(files) => {
+                translated += 1;
+                for (name, rhai) in files {
+                    if let Err(e) = session.compile(&name, &rhai) {
+                        panic!("{text:?} translated to Rhai that does not compile:\n{rhai}\n{e}");
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        translated > 300 && refused > 300,
+        "{translated} / {refused}"
+    );
+}
