@@ -112,9 +112,8 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
         let _checked = parse_assignment(assignment)?;
     }
     let mut session = Session::new(options.session.clone()).map_err(|e| e.to_string())?;
-    session
-        .compile_file(&options.script)
-        .map_err(|e| e.to_string())?;
+    // `.mac` scripts are MAGIC's line syntax (crate::classic).
+    crate::classic::compile_file(&mut session, &options.script, None).map_err(|e| e.to_string())?;
 
     let out = crate::script::paths::resolve_lenient(&options.out_dir);
     let mut names: Vec<String> = Vec::with_capacity(trials.len());
@@ -207,8 +206,7 @@ impl Worker {
         let state = Session::new(options.session.clone())
             .map_err(|e| e.to_string())
             .and_then(|mut session| {
-                let ast = session
-                    .compile_file(&options.script)
+                let ast = crate::classic::compile_file(&mut session, &options.script, None)
                     .map_err(|e| e.to_string())?;
                 Ok((session, ast))
             });

@@ -738,3 +738,59 @@ fn mutated_files_give_located_errors_and_translations_that_compile() {
         "{translated} / {refused}"
     );
 }
+
+#[test]
+fn batch_and_syntax_magic_take_classic_scripts() {
+    let dir = temp_dir("batch");
+    let lab = lab(&dir);
+    for t in ["t1", "t2"] {
+        write_trial(&dir.join("trials").join(t));
+    }
+    let out = magic()
+        .arg("batch")
+        .arg("--script")
+        .arg(lab.join("drive.mac"))
+        .arg("--macros")
+        .arg(&lab)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg(dir.join("trials").join("t1"))
+        .arg(dir.join("trials").join("t2"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = std::fs::read_to_string(dir.join("out").join("summary.csv")).unwrap();
+    assert_eq!(
+        summary.lines().filter(|l| l.contains(",ok,")).count(),
+        2,
+        "{summary}"
+    );
+    // Any file name, read as MAGIC's syntax when asked.
+    let script = dir.join("drive.txt");
+    std::fs::write(&script, "point 1 2\nx = 7/2\nexit\nx = 0\n").unwrap();
+    let run = |syntax: Option<&str>| {
+        let mut c = magic();
+        c.arg("run").arg(&script).arg("--data").arg(&dir);
+        c.arg("--out").arg(dir.join("o"));
+        if let Some(s) = syntax {
+            c.args(["--syntax", s]);
+        }
+        c.output().unwrap()
+    };
+    let out = run(Some("magic"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = run(None);
+    assert!(
+        !out.status.success(),
+        "read as Rhai it is not a valid script"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
