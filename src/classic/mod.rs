@@ -163,6 +163,31 @@ pub fn translate_file(
         let t = translate::translate_macro(m, &sigs).map_err(|e| syntax_error(&e, label, text))?;
         out.push((format!("{}.rhai", m.name), t.text));
     }
+    // A macro file's own comments outside its macros (its heading) go into
+    // the first macro, after the header and summary lines the loader reads.
+    if !file.has_script() {
+        let notes: Vec<String> = file
+            .script
+            .iter()
+            .filter_map(|n| n.line.comment.as_ref())
+            .map(|c| format!("//{c}\n"))
+            .collect();
+        if let (Some((_, first)), false) = (out.first_mut(), notes.is_empty()) {
+            let mut kept = 0;
+            let at = first
+                .match_indices('\n')
+                .find(|(i, _)| {
+                    let line_start = first[..*i].rfind('\n').map_or(0, |j| j + 1);
+                    if !first[line_start..*i].trim().is_empty() {
+                        kept += 1;
+                    }
+                    kept == 2
+                })
+                .map_or(first.len(), |(i, _)| i + 1);
+            let block = format!("// From the file, outside its macros:\n{}", notes.concat());
+            first.insert_str(at, &block);
+        }
+    }
     if file.has_script() || file.macros.is_empty() {
         let t =
             translate::translate_script(&file, &sigs).map_err(|e| syntax_error(&e, label, text))?;

@@ -785,7 +785,12 @@ impl<'k> Emitter<'k> {
         fields: &[&str],
     ) -> Result<(), SyntaxError> {
         let usage = || {
-            let ins = ["S", "D"][..inputs.min(2)].join(" ");
+            let ins = match name {
+                "examine" => "F",
+                "regress" => "X Y",
+                "powspec" => "S D",
+                _ => "",
+            };
             format!(
                 "`{name}` is `{name}{}{ins} {}`: variables filled by slot, empty slots skipped",
                 if inputs > 0 { " " } else { "" },
@@ -1028,4 +1033,113 @@ pub fn unknown_command(name: &str, known: &[MacroSig]) -> String {
         message.push_str(&format!(" (did you mean {}?)", names.join(" or ")));
     }
     message
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rhai(text: &str) -> String {
+        let file = super::super::program::parse_file(text).unwrap();
+        let known = [MacroSig {
+            name: "accs".into(),
+            params: vec!["freq".into()],
+        }];
+        if let Some(m) = file.macros.first() {
+            translate_macro(m, &known).unwrap().text
+        } else {
+            translate_script(&file, &known).unwrap().text
+        }
+    }
+
+    #[test]
+    fn ifs_to_the_next_line_stay_plain_ifs() {
+        let t = rhai(
+            "macro m p
+if p exit a exit
+a: x = 1
+if p-1 b b exit
+b: continue
+end m
+",
+        );
+        assert!(
+            t.contains(
+                "if p != 0 { return; }
+// a:
+let x = 1;
+"
+            ),
+            "{t}"
+        );
+        assert!(
+            t.contains(
+                "if p - 1 > 0 { return; }
+"
+            ),
+            "{t}"
+        );
+        assert!(!t.contains("switch"), "{t}");
+    }
+
+    #[test]
+    fn other_jumps_become_numbered_blocks() {
+        let t = rhai(
+            "k = 3
+l: k = k - 1
+if k exit exit l
+",
+        );
+        assert!(
+            t.contains("let k = if is_def_var(\"k\") { k } else { () };"),
+            "{t}"
+        );
+        assert!(t.contains("switch _go1 {"), "{t}");
+        assert!(
+            t.contains("if k <= 0 { return; } else { _go1 = 1; continue; }"),
+            "{t}"
+        );
+        let t = rhai(
+            "if x a b c
+a: y = 1
+b: y = 2
+c: y = 3
+",
+        );
+        assert!(
+            t.contains("if x < 0 { _go1 = 1; continue; } else if x == 0 { _go1 = 2; continue; } else { _go1 = 3; continue; }"),
+            "{t}"
+        );
+    }
+
+    #[test]
+    fn division_is_real_and_elements_count_from_one() {
+        let t = rhai(
+            "x = num/3
+y = a(2) + a(n)/b
+z = 1/2
+w = p/q
+ACCS x*2
+",
+        );
+        assert!(t.contains("let x = num / 3.0;"), "{t}");
+        assert!(t.contains("let y = a[1] + a[to_int(n) - 1] / b;"), "{t}");
+        assert!(t.contains("let z = 1 / 2.0;"), "{t}");
+        assert!(t.contains("let w = to_float(p) / q;"), "{t}");
+        assert!(t.contains("accs(x * 2);"), "{t}");
+        let e = super::super::program::parse_file(
+            "accs 1 2
+",
+        )
+        .unwrap();
+        let err = translate_script(
+            &e,
+            &[MacroSig {
+                name: "accs".into(),
+                params: vec!["freq".into()],
+            }],
+        )
+        .unwrap_err();
+        assert_eq!(err.message, "macro accs takes 1 argument (freq), found 2");
+    }
 }
