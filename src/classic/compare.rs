@@ -18,13 +18,18 @@ pub struct FrameDiff {
     pub b: f64,
     /// The largest |A| over those points: what the difference is small against.
     pub scale: f64,
+    /// The largest difference of the x labelling (`setto`) over those
+    /// points, relative to the x span.
+    pub x_diff: f64,
 }
 
 impl FrameDiff {
     /// Whether the two runs agree on this frame within `tolerance`,
     /// relative to the frame's scale (absolute below a scale of 1).
     pub fn agrees(&self, tolerance: f64) -> bool {
-        self.len_a == self.len_b && self.max_abs <= tolerance * self.scale.max(1.0)
+        self.len_a == self.len_b
+            && self.max_abs <= tolerance * self.scale.max(1.0)
+            && self.x_diff <= tolerance
     }
 }
 
@@ -48,6 +53,17 @@ pub fn compare(a: &Workspace, b: &Workspace, frames: Option<&[i64]>) -> Vec<Fram
         .map(|n| {
             let fa = a.frame(n).map(|f| f.values.as_slice());
             let fb = b.frame(n).map(|f| f.values.as_slice());
+            let x_diff = match (a.frame(n), b.frame(n)) {
+                (Some(x), Some(y)) => {
+                    let last = x.values.len().min(y.values.len()).max(1);
+                    let span = (x.x_axis.x(last) - x.x_axis.x(1)).abs().max(1e-300);
+                    [1, last]
+                        .iter()
+                        .map(|&p| (x.x_axis.x(p) - y.x_axis.x(p)).abs() / span)
+                        .fold(0.0, f64::max)
+                }
+                _ => 0.0,
+            };
             let mut d = FrameDiff {
                 frame: n,
                 len_a: fa.map(<[f64]>::len),
@@ -57,6 +73,7 @@ pub fn compare(a: &Workspace, b: &Workspace, frames: Option<&[i64]>) -> Vec<Fram
                 a: 0.0,
                 b: 0.0,
                 scale: 0.0,
+                x_diff,
             };
             if let (Some(fa), Some(fb)) = (fa, fb) {
                 for (i, (&x, &y)) in fa.iter().zip(fb).enumerate() {
@@ -94,6 +111,9 @@ pub fn report(label_a: &str, label_b: &str, diffs: &[FrameDiff], tolerance: f64)
             (None, Some(_)) => "only in B".to_string(),
             (Some(x), Some(y)) if x != y => "lengths differ".to_string(),
             _ if d.agrees(tolerance) => "same".to_string(),
+            _ if d.max_abs <= tolerance * d.scale.max(1.0) => {
+                format!("x axis departs ({:.3e} of its span)", d.x_diff)
+            }
             _ => format!(
                 "DEPARTS ({:.3e} of the frame's scale)",
                 d.max_abs / d.scale.max(1e-300)
@@ -172,5 +192,14 @@ mod tests {
         assert!(text.contains("4 of 4 frames depart"), "{text}");
         let same = compare(&a, &a, Some(&[1, 3]));
         assert!(same.iter().all(|d| d.agrees(0.0)));
+        // The same values on another x labelling depart on the x axis.
+        let mut c = ws(&[(1, &[1.0, 2.0, 3.0])]);
+        c.point(1, 3).unwrap();
+        c.setto(0.0, 1.0).unwrap();
+        let d = compare(&a, &c, Some(&[1]));
+        assert_eq!(d[0].max_abs, 0.0);
+        // x(3) is 3 unlabelled, 1 after setto 0 1: off by the whole span of 2... relative 1.
+        assert!((d[0].x_diff - 1.0).abs() < 1e-12, "{}", d[0].x_diff);
+        assert!(report("a", "c", &d, 1e-9).contains("x axis departs (1.000e0 of its span)"));
     }
 }

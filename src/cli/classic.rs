@@ -93,6 +93,9 @@ pub struct CompareArgs {
     /// largest |value| (absolute below 1).
     #[arg(long, default_value_t = 1e-9)]
     pub tolerance: f64,
+    /// Compare values only, not the frames' x labelling (`setto`).
+    #[arg(long)]
+    pub ignore_x: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
 }
@@ -107,7 +110,12 @@ pub fn compare(args: CompareArgs) -> Result<(), String> {
     let frames = args.frames.as_deref().map(parse_frame_list).transpose()?;
     let a = run_one(&args, &args.a, "a", &args.macro_dirs_a)?;
     let b = run_one(&args, &args.b, "b", &args.macro_dirs_b)?;
-    let diffs = classic::compare::compare(&a.workspace(), &b.workspace(), frames.as_deref());
+    let mut diffs = classic::compare::compare(&a.workspace(), &b.workspace(), frames.as_deref());
+    if args.ignore_x {
+        for d in &mut diffs {
+            d.x_diff = 0.0;
+        }
+    }
     let mut text = classic::compare::report(
         &args.a.display().to_string(),
         &args.b.display().to_string(),
