@@ -794,3 +794,26 @@ fn batch_and_syntax_magic_take_classic_scripts() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_huge_or_binary_macro_file_is_refused_naming_it() {
+    let dir = temp_dir("huge");
+    let macros = dir.join("m");
+    std::fs::create_dir_all(&macros).unwrap();
+    let huge = macros.join("huge.mac");
+    // Sparse: the reader refuses it from its length, unread.
+    let f = std::fs::File::create(&huge).unwrap();
+    f.set_len(magic::script::macros::MAX_MACRO_BYTES + 1)
+        .unwrap();
+    drop(f);
+    let err = magic::script::macros::load(std::slice::from_ref(&macros)).unwrap_err();
+    assert!(
+        err.contains("huge.mac") && err.contains("more than the limit"),
+        "{err}"
+    );
+    std::fs::remove_file(&huge).unwrap();
+    std::fs::write(macros.join("bin.mac"), b"macro b\n\xff\xfe\nend b\n").unwrap();
+    let err = magic::script::macros::load(std::slice::from_ref(&macros)).unwrap_err();
+    assert!(err.contains("bin.mac") && err.contains("line 2"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
