@@ -817,3 +817,45 @@ fn a_huge_or_binary_macro_file_is_refused_naming_it() {
     assert!(err.contains("bin.mac") && err.contains("line 2"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_repl_runs_a_mac_file() {
+    use std::io::Write;
+    let dir = temp_dir("repl");
+    let trial = dir.join("trial");
+    write_trial(&trial);
+    let lab = lab(&dir);
+    let mut child = magic()
+        .arg("repl")
+        .arg("--data")
+        .arg(&trial)
+        .arg("--macros")
+        .arg(&lab)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .env("MAGIC_CONFIG_DIR", dir.join("config"))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let script = lab.join("drive.mac").display().to_string();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(format!(":run {script}\nnum\nexamine(41).max\n").as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.lines().any(|l| l.trim() == (N - 2).to_string()),
+        "{stdout}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -294,7 +294,18 @@ impl Repl {
                 ))
             }
         };
-        match self.session.run_source(&path.display().to_string(), &text) {
+        // A `.mac` file is MAGIC's line syntax: run (and journal) its translation.
+        let label = path.display().to_string();
+        let text = if crate::classic::is_classic_path(path) {
+            let known = crate::classic::signatures(self.session.macros());
+            match crate::classic::script_runtime_text(&label, &text, &known) {
+                Ok(t) => t,
+                Err(e) => return self.fail(e.to_string()),
+            }
+        } else {
+            text
+        };
+        match self.session.run_source(&label, &text) {
             Ok(value) => {
                 if !value.is_unit() {
                     println!("{}", show(&value));
