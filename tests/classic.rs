@@ -859,3 +859,25 @@ fn the_repl_runs_a_mac_file() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_docs_list_every_commands_classic_form() {
+    let docs = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/classic-syntax.md"
+    ))
+    .unwrap();
+    let table = classic::command_forms_markdown();
+    assert!(
+        docs.contains(&table),
+        "docs/classic-syntax.md is out of step; the table should read:\n{table}"
+    );
+    // Every command name translates (none is unknown to the classic reader).
+    let known = classic::signatures(Session::new(SessionOptions::default()).unwrap().macros());
+    for name in magic::script::catalog::command_names() {
+        let line = format!("{name} 1 2 3\n");
+        if let Err(e) = classic::translate_file("c.mac", "c", &line, &known) {
+            assert!(!e.message.contains("no command or macro"), "{name}: {e}");
+        }
+    }
+}

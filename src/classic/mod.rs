@@ -195,3 +195,78 @@ pub fn translate_file(
     }
     Ok(out)
 }
+
+/// Each command's classic form, generated from the command table and the
+/// plotting list, for `docs/classic-syntax.md` (a test keeps it in step).
+pub fn command_forms_markdown() -> String {
+    let special: &[(&str, &str)] = &[
+        ("point", "point first last [1 [x]]"),
+        ("examine", "examine F mean min max std n"),
+        ("regress", "regress X Y slope intercept r n"),
+        (
+            "armfit",
+            "armfit omega0 period residual_deg repaired filter_delay_s",
+        ),
+        (
+            "powspec",
+            "powspec S D resolution_hz bins peak_hz total_power",
+        ),
+        ("frar", "frar F a"),
+        ("shift", "shift S n D [1]"),
+        ("writecsv", "writecsv 'file.csv' F1 F2 …"),
+        ("plot", "plot F1 F2 … ['file.png']"),
+        (
+            "spectrum",
+            "spectrum fig F 'style' 'label' [cutoff_hz factor]",
+        ),
+    ];
+    let mut signatures: Vec<&str> = crate::script::catalog::COMMANDS
+        .iter()
+        .map(|c| c.signature)
+        .collect();
+    signatures.extend(
+        crate::script::plotting::PLOT_COMMANDS
+            .iter()
+            .map(|(s, _)| *s),
+    );
+    let mut out = String::from("| command | classic form |\n|---|---|\n");
+    let mut seen: Vec<String> = Vec::new();
+    for sig in signatures {
+        let head = sig.split(" -> ").next().unwrap_or(sig);
+        let name = head.split('(').next().unwrap_or(head).trim();
+        if seen.iter().any(|s| s == name) {
+            continue;
+        }
+        let form = match special.iter().find(|(n, _)| *n == name) {
+            Some((_, form)) => form.to_string(),
+            None => {
+                let inner = head
+                    .split_once('(')
+                    .map_or("", |(_, rest)| rest.trim_end_matches(')'));
+                let args: Vec<String> = inner
+                    .split(", ")
+                    .filter(|a| !a.is_empty())
+                    .map(|a| {
+                        a.trim_matches(|c| c == '[' || c == ']')
+                            .replace('"', "'")
+                            .replace(", ", " ")
+                    })
+                    .collect();
+                std::iter::once(name.to_string())
+                    .chain(args)
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }
+        };
+        seen.push(name.to_string());
+        let note = if name == "figure" {
+            " (Rhai only: its value is the figure the builder commands take)"
+        } else if form.split_whitespace().nth(1) == Some("fig") {
+            " (fig: a figure made in Rhai)"
+        } else {
+            ""
+        };
+        out.push_str(&format!("| `{name}` | `{form}`{note} |\n"));
+    }
+    out
+}
