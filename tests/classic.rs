@@ -457,6 +457,29 @@ fn compare_lists_where_a_port_departs() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(stdout.contains("\n0 of "), "{stdout}");
+    // --check fails when a frame departs, and only then.
+    let check = |drive: &Path, port: &Path| {
+        magic()
+            .arg("compare")
+            .arg(lab.join("drive.mac"))
+            .arg(drive)
+            .arg("--data")
+            .arg(&trial)
+            .arg("--macros-a")
+            .arg(&lab)
+            .arg("--macros-b")
+            .arg(port)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .arg("--check")
+            .output()
+            .unwrap()
+    };
+    assert!(check(&drive2, &port2).status.success());
+    let out = check(&drive, &port);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("frames depart (--check)"), "{stderr}");
     // Without the lab's folder the classic script's `tilt` is unknown, named at its line.
     let out = magic()
         .arg("compare")

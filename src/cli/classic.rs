@@ -96,6 +96,9 @@ pub struct CompareArgs {
     /// Compare values only, not the frames' x labelling (`setto`).
     #[arg(long)]
     pub ignore_x: bool,
+    /// Exit non-zero when any frame departs (for scripted checks).
+    #[arg(long)]
+    pub check: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
 }
@@ -130,6 +133,13 @@ pub fn compare(args: CompareArgs) -> Result<(), String> {
         }
     }
     print_out(&text);
+    let departing = diffs.iter().filter(|d| !d.agrees(args.tolerance)).count();
+    if args.check && departing > 0 {
+        return Err(format!(
+            "error: {departing} of {} frames depart (--check)",
+            diffs.len()
+        ));
+    }
     Ok(())
 }
 
