@@ -563,7 +563,16 @@ END upper
 ",
     )
     .unwrap();
+    // A Rhai macro beside them, calling a classic one.
+    std::fs::write(
+        macros.join("twice.rhai"),
+        "// macro twice k\n// Twice k factorial, through the classic fact.\nfact(k);\nlet f2 = f * 2;\n",
+    )
+    .unwrap();
     let mut s = session(&macros, &data);
+    // Classic script -> Rhai macro -> classic macro: 2 * 3! = 12.
+    run_mac(&mut s, &dir, "t.mac", "twice 3\n").unwrap();
+    assert_eq!(num(&s, "f2"), 12.0);
     // Signs: negative, zero, positive.
     for (x, want) in [(-2.5, -1.0), (0.0, 0.0), (7.0, 1.0)] {
         run_mac(&mut s, &dir, "a.mac", &format!("sign {x}\n")).unwrap();
