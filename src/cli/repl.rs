@@ -292,17 +292,28 @@ impl Repl {
     fn run_file(&mut self, path: &Path) {
         // Only script files: a syntax error quotes the failing line, which
         // must not become a way to show any file's content.
-        if path.extension().is_none_or(|e| e != "rhai") {
+        if path.extension().is_none_or(|e| e != "rhai") && !crate::classic::is_classic_path(path) {
             return self.fail(format!(
-                "error: :run takes a .rhai script, not '{}'",
+                "error: :run takes a .rhai or .mac script, not '{}'",
                 path.display()
             ));
         }
-        let text = match crate::io::open::read_text(path, crate::script::macros::MAX_SOURCE_BYTES) {
+        let text = match crate::io::open::read_text(path, crate::script::macros::MAX_MACRO_BYTES) {
             Ok(t) => t,
             Err(e) => return self.fail(format!("error: cannot run script: {e}")),
         };
-        match self.session.run_source(&path.display().to_string(), &text) {
+        // A `.mac` file is MAGIC's line syntax: run (and journal) its translation.
+        let label = path.display().to_string();
+        let text = if crate::classic::is_classic_path(path) {
+            let known = crate::classic::signatures(self.session.macros());
+            match crate::classic::script_runtime_text(&label, &text, &known) {
+                Ok(t) => t,
+                Err(e) => return self.fail(e.to_string()),
+            }
+        } else {
+            text
+        };
+        match self.session.run_source(&label, &text) {
             Ok(value) => {
                 if !value.is_unit() {
                     println!("{}", show(&value));

@@ -298,7 +298,7 @@ impl Session {
 
     /// Compiles a script file.
     pub fn compile_file(&mut self, path: &Path) -> Result<AST, ScriptError> {
-        let text = crate::io::open::read_text(path, macros::MAX_SOURCE_BYTES).map_err(|e| {
+        let text = crate::io::open::read_text(path, macros::MAX_MACRO_BYTES).map_err(|e| {
             ScriptError::plain(match e {
                 crate::io::IoError::Read { path, source } => {
                     format!("cannot read script '{}': {source}", path.display())
