@@ -285,3 +285,128 @@ mod tests {
         assert!(run_script_bytes(&[0xff, 0xfe]).is_err());
     }
 }
+
+/// Feeds `data` to the command-line parser as arguments (split at NUL and
+/// newline bytes) and, when they parse, to the checks `run`, `batch` and
+/// `repl` make before doing anything (limits, `--dump` frame lists). Never
+/// runs a command. Panics if a check accepts what it must refuse.
+pub fn parse_cli_bytes(data: &[u8]) {
+    let text = String::from_utf8_lossy(data);
+    let args: Vec<&str> = std::iter::once("magic")
+        .chain(text.split(['\0', '\n']).filter(|a| !a.is_empty()))
+        .take(64)
+        .collect();
+    if let Some(frames) = crate::cli::checked_dump_list(&args) {
+        assert!(
+            !frames.is_empty() && frames.len() <= crate::frames::MAX_FRAMES,
+            "--dump accepted {} frames",
+            frames.len()
+        );
+        assert!(
+            frames
+                .iter()
+                .all(|f| (1..=crate::frames::MAX_FRAMES as i64).contains(f)),
+            "--dump accepted a frame outside 1..=256: {frames:?}"
+        );
+    }
+}
+
+/// Feeds `data` as a `--dump-csv` path, relative to a scratch working
+/// folder that holds a data folder `data/`: the check may accept it only if
+/// it leads outside `data/` (after `..` and links), and it must not panic.
+pub fn dump_path_bytes(data: &[u8]) {
+    let root = scratch().join("dump");
+    let protected = root.join("data");
+    std::fs::create_dir_all(&protected).expect("the scratch data folder");
+    #[cfg(unix)]
+    {
+        let link = root.join("link-to-data");
+        if std::fs::symlink_metadata(&link).is_err() {
+            std::os::unix::fs::symlink(&protected, &link).expect("a link to the data folder");
+        }
+    }
+    let name = String::from_utf8_lossy(data).replace('\0', "");
+    // No absolute paths: the fuzzer must stay in its scratch folder.
+    let path = root.join(name.trim_start_matches('/'));
+    // The check creates the parent folder: keep the fuzzer's folders in scratch.
+    let root_real = crate::script::paths::resolve_lenient(&root);
+    if !crate::script::paths::resolve_lenient(&path).starts_with(&root_real) {
+        return;
+    }
+    if let Ok(()) = crate::script::paths::check_cli_output(
+        "--dump-csv",
+        &path,
+        std::slice::from_ref(&protected),
+        false,
+    ) {
+        let target = crate::script::paths::resolve_lenient(&path);
+        let data_real = crate::script::paths::resolve_lenient(&protected);
+        assert!(
+            !target.starts_with(&data_real),
+            "--dump-csv accepted '{}' inside the data folder",
+            path.display()
+        );
+    }
+}
+
+/// Every reader against the special files a hostile trial folder can hold:
+/// a FIFO, a sparse file declaring gigabytes, and a folder under a file's
+/// name (links out of the folder are the sandbox's to refuse, before any
+/// reader runs: see `tests/bad_input.rs`). Each read must fail at once, naming the file,
+/// with frame 1 unchanged. Returns the messages.
+pub fn read_special_files() -> Vec<String> {
+    let dir = scratch().join("special");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("folder.mg2")).expect("the special folder");
+    let mut names = vec!["folder.mg2".to_string()];
+    let sparse = dir.join("sparse.mg2");
+    std::fs::File::create(&sparse)
+        .and_then(|f| f.set_len(5 << 30))
+        .expect("a sparse file");
+    names.push("sparse.mg2".into());
+    #[cfg(unix)]
+    {
+        let fifo = dir.join("fifo.mg2");
+        let status = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .expect("mkfifo");
+        assert!(status.success());
+        names.push("fifo.mg2".into());
+    }
+    let mut messages = Vec::new();
+    for name in &names {
+        let path = dir.join(name);
+        for reader in ["readi2", "read", "readcsv"] {
+            let mut ws = Workspace::new();
+            ws.set_max_values(FUZZ_MAX_VALUES);
+            ws.set_frame("fuzz", 1, BEFORE.to_vec())
+                .expect("a small frame");
+            ws.point(1, 64).expect("a valid range");
+            let started = std::time::Instant::now();
+            let result = match reader {
+                "readi2" => ws.readi2(1, &path),
+                "read" => ws.read(1, &path),
+                _ => ws.readcsv(1, &path, &CsvColumn::Number(1)),
+            };
+            let message = match result {
+                Ok(n) => panic!("{reader} read {n} values from the special file {name}"),
+                Err(e) => e.to_string(),
+            };
+            assert!(
+                started.elapsed() < Duration::from_secs(5),
+                "{reader} took {:?} on {name}",
+                started.elapsed()
+            );
+            assert!(message.contains(name.as_str()), "{reader}: {message}");
+            assert_eq!(
+                ws.frame(1).expect("frame 1").values,
+                BEFORE,
+                "{reader}: a failed read changed the frame"
+            );
+            messages.push(message);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    messages
+}

@@ -333,3 +333,56 @@ fn script_campaign() {
         started.elapsed()
     );
 }
+
+#[test]
+fn the_command_line_checks_survive_mutated_arguments() {
+    let corpus: Vec<Vec<u8>> = [
+        "run\0s.rhai\0--dump\x001-40\0--dump-csv\0f.csv",
+        "run\0s.rhai\0--dump\x001,2,51\0--dump-csv\0-",
+        "run\0s.rhai\0--dump\x001-99999999999\0--dump-csv\0f.csv",
+        "run\0s.rhai\0--dump\x00256-257\0--dump-csv\0f.csv\0--timeout\x001e20",
+        "batch\0--script\0s.rhai\0t1\0--jobs\x001000\0--max-memory\x000",
+        "run\0s.rhai\0--max-frame-values\x000\0--max-string\x000",
+        "../data/roti.mg2",
+        "link-to-data/x.csv",
+        "data/sub/../roti.mg2",
+    ]
+    .iter()
+    .map(|s| s.as_bytes().to_vec())
+    .collect();
+    let tokens: &[&[u8]] = &[
+        b"\0--dump\0",
+        b"-",
+        b",",
+        b"9223372036854775807",
+        b"\0--timeout\0",
+        b"1e308",
+        b"..",
+        b"/",
+        b"data",
+        b"link-to-data",
+        b"\0--allow-any-path",
+        b"0",
+        b"257",
+    ];
+    let (_, _) = campaign("cli_args", 11, 3000, &corpus, tokens, false, |input| {
+        magic::fuzzing::parse_cli_bytes(input);
+        magic::fuzzing::dump_path_bytes(input);
+        (1, 0)
+    });
+}
+
+#[test]
+fn every_reader_refuses_fifos_links_folders_and_huge_declared_sizes_at_once() {
+    let messages = magic::fuzzing::read_special_files();
+    assert!(messages.len() >= 9, "{messages:?}");
+    assert!(messages.iter().any(|m| m.contains("FIFO")), "{messages:?}");
+    assert!(
+        messages.iter().any(|m| m.contains("a folder")),
+        "{messages:?}"
+    );
+    assert!(
+        messages.iter().any(|m| m.contains("more than the limit")),
+        "{messages:?}"
+    );
+}

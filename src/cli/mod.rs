@@ -93,6 +93,24 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// For fuzzing: parses `args` as the command line and, for `run`, returns
+/// the `--dump` frame list its checks accept (None when anything refuses).
+/// Runs nothing and writes nothing.
+pub fn checked_dump_list(args: &[&str]) -> Option<Vec<i64>> {
+    let cli = Cli::try_parse_from(args).ok()?;
+    match cli.command {
+        Command::Run(run) => {
+            run.limits.limits().ok()?;
+            run::parse_frame_list(run.dump.as_deref()?).ok()
+        }
+        Command::Batch(batch) => {
+            batch.limits.limits().ok()?;
+            None
+        }
+        _ => None,
+    }
+}
+
 fn list_macros(args: MacroArgs) -> Result<(), String> {
     let mut dirs = args.macro_dirs;
     dirs.extend(crate::script::macros::env_dirs());
