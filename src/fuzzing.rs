@@ -255,37 +255,6 @@ pub fn run_script_bytes(data: &[u8]) -> Result<(), String> {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn good_files_read_and_bad_ones_fail_cleanly() {
-        // Range 1..4, column 1; two counts.
-        let outcomes = read_any_bytes(&[0, 4, 0, 5, 0, 251, 255]);
-        assert_eq!(outcomes[0].result, Ok(2), "{outcomes:?}");
-        // Bytes 251 and 255 are not UTF-8: refused as text and as CSV.
-        assert!(outcomes[1].result.as_ref().unwrap_err().contains("input-"));
-        assert!(outcomes[2].result.is_err());
-        let outcomes = read_any_bytes(b"\x00\x00\x00t,yaw\n0,1.5\n0.33,2\n");
-        assert_eq!(outcomes[2].result, Ok(2), "{outcomes:?}");
-    }
-
-    #[test]
-    fn scripts_run_in_the_sandbox() {
-        assert_eq!(
-            run_script_bytes(b"point(1, 64); readi2(1, \"phi.mg2\"); examine(1).n"),
-            Ok(())
-        );
-        let err = run_script_bytes(b"writei2(1, \"../trial/phi.mg2\");").unwrap_err();
-        assert!(err.contains("lies outside the output folder"), "{err}");
-        assert!(run_script_bytes(b"loop {}")
-            .unwrap_err()
-            .contains("operation limit"));
-        assert!(run_script_bytes(&[0xff, 0xfe]).is_err());
-    }
-}
-
 /// Feeds `data` to the command-line parser as arguments (split at NUL and
 /// newline bytes) and, when they parse, to the checks `run`, `batch` and
 /// `repl` make before doing anything (limits, `--dump` frame lists). Never
@@ -409,4 +378,35 @@ pub fn read_special_files() -> Vec<String> {
     }
     let _ = std::fs::remove_dir_all(&dir);
     messages
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn good_files_read_and_bad_ones_fail_cleanly() {
+        // Range 1..4, column 1; two counts.
+        let outcomes = read_any_bytes(&[0, 4, 0, 5, 0, 251, 255]);
+        assert_eq!(outcomes[0].result, Ok(2), "{outcomes:?}");
+        // Bytes 251 and 255 are not UTF-8: refused as text and as CSV.
+        assert!(outcomes[1].result.as_ref().unwrap_err().contains("input-"));
+        assert!(outcomes[2].result.is_err());
+        let outcomes = read_any_bytes(b"\x00\x00\x00t,yaw\n0,1.5\n0.33,2\n");
+        assert_eq!(outcomes[2].result, Ok(2), "{outcomes:?}");
+    }
+
+    #[test]
+    fn scripts_run_in_the_sandbox() {
+        assert_eq!(
+            run_script_bytes(b"point(1, 64); readi2(1, \"phi.mg2\"); examine(1).n"),
+            Ok(())
+        );
+        let err = run_script_bytes(b"writei2(1, \"../trial/phi.mg2\");").unwrap_err();
+        assert!(err.contains("lies outside the output folder"), "{err}");
+        assert!(run_script_bytes(b"loop {}")
+            .unwrap_err()
+            .contains("operation limit"));
+        assert!(run_script_bytes(&[0xff, 0xfe]).is_err());
+    }
 }
