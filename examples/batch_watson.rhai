@@ -10,7 +10,9 @@
 // with --set plate=0 for the vertical table. The returned map's numbers are
 // the columns of summary.csv.
 
-let plate = if is_def_var("plate") { plate } else { 1 };
+// The table: --set plate if given (warned when trial.toml disagrees), else
+// trial.toml's table (vert: 0, pitching; horiz: 1, yawing).
+let plate = if is_def_var("plate") { table_plate(plate) } else { table_plate() };
 let fit = armfit();          // omega0 in rad/s and the data system's delay
 let arm_delay = fit.filter_delay_s * 3.0;   // in 3 Hz samples: the fractional alignment
 expt(plate, 0);

@@ -7,7 +7,9 @@
 // plate 0: pitching table; compare 56 with 30, 53 with 34, 54 with 35 and the
 // pitch-coupling overlay phi/585 (frame 46), 51 with 6 (pitch), 52 with 29.
 
-let plate = if is_def_var("plate") { plate } else { 1 };
+// The table: --set plate if given (warned when trial.toml disagrees), else
+// trial.toml's table (vert: 0, pitching; horiz: 1, yawing).
+let plate = if is_def_var("plate") { table_plate(plate) } else { table_plate() };
 expt(plate, 1);
 readrig();
 

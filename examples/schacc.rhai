@@ -7,7 +7,9 @@
 // plate 0, pitching table: against frame 36 (Eq. 15: dominated by g sin
 // phi); the true fore-aft acceleration is frame 34 (the dashed curve).
 
-let plate = if is_def_var("plate") { plate } else { 1 };
+// The table: --set plate if given (warned when trial.toml disagrees), else
+// trial.toml's table (vert: 0, pitching; horiz: 1, yawing).
+let plate = if is_def_var("plate") { table_plate(plate) } else { table_plate() };
 expt(plate, 0);
 schacc();
 

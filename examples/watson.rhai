@@ -8,7 +8,9 @@
 // the calculated against the measured rate gives the scale correction: the
 // memo found 3.18 deg/s/V, i.e. 3.18/3 = 1.06.
 
-let plate = if is_def_var("plate") { plate } else { 1 };
+// The table: --set plate if given (warned when trial.toml disagrees), else
+// trial.toml's table (vert: 0, pitching; horiz: 1, yawing).
+let plate = if is_def_var("plate") { table_plate(plate) } else { table_plate() };
 expt(plate, 0);
 watson();
 

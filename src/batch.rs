@@ -382,7 +382,8 @@ fn run_in(
     for (var, value) in vars {
         session.set_var(var, value.clone());
     }
-    session.set_var("trial", Dynamic::from(name.to_string()));
+    // `trial` (the folder's name and trial.toml) was set by `retarget`.
+    let _ = name;
     let value = session.run_ast(ast).map_err(|e| e.to_string())?;
     Ok(scalar_results(&value))
 }

@@ -222,7 +222,12 @@ fn an_odd_length_mg2_file_is_refused_through_a_macro() {
     let rig2 = Rig::new("odd-watson");
     rig2.file("phi.mg2", [1u8, 2, 3]);
     let before = snapshot(&rig2.data());
-    let out = magic_run(&rig2, Path::new("examples/watson.rhai"), &[]);
+    // (No trial.toml in this hand-made folder: the table is given.)
+    let out = magic_run(
+        &rig2,
+        Path::new("examples/watson.rhai"),
+        &["--set", "plate=1"],
+    );
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("is 3 bytes long"), "{err}");

@@ -84,7 +84,14 @@ fn good_trials_are_measured_and_bad_ones_reported_and_skipped() {
     // A broken recording: an empty phi.mg2 beside real files.
     let broken = root.join("data/broken");
     std::fs::create_dir_all(&broken).unwrap();
-    for f in ["roti.mg2", "rate.mg2", "limfr", "acoeff", "bcoeff"] {
+    for f in [
+        "roti.mg2",
+        "rate.mg2",
+        "limfr",
+        "acoeff",
+        "bcoeff",
+        "trial.toml",
+    ] {
         std::fs::copy(trials[0].join(f), broken.join(f)).unwrap();
     }
     std::fs::write(broken.join("phi.mg2"), b"").unwrap();

@@ -62,6 +62,8 @@ fn watson_example_runs_and_dumps_frames() {
         .arg(&data)
         .arg("--out")
         .arg(dir.join("out"))
+        // A hand-made folder has no trial.toml to say which table.
+        .args(["--set", "plate=1"])
         .args(["--dump", "1-40"])
         .arg("--dump-csv")
         .arg(&csv)

@@ -610,6 +610,31 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    Command {
+        name: "table_plate",
+        signature: "table_plate([plate]) -> 0 | 1",
+        group: Group::Rig,
+        summary: "MAGIC's plate switch: the one given, else the trial's table (vert 0, horiz 1)",
+        rules: "With an argument (0 pitching table, 1 yawing table, as `--set plate`) it returns                 that, printing a warning when `trial.toml` says the other table; without one it                 returns 0 for `table = \"vert\"` and 1 for `table = \"horiz\"`, and is an error                 when the trial does not say. The examples start with                 `let plate = if is_def_var(\"plate\") { table_plate(plate) } else { table_plate() };`.                 The `trial` variable holds the map it reads: `name` (the folder), `table`,                 `sensor` and every section of `trial.toml`.",
+        register: |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn("table_plate", move || -> RhaiResult<i64> {
+                super::trial::table_plate(None, &s.trial.borrow())
+                    .map(|(p, _)| p)
+                    .or_else(fail)
+            });
+            let s = shared.clone();
+            engine.register_fn("table_plate", move |given: Dynamic| -> RhaiResult<i64> {
+                let given = args::integer("table_plate", "the plate", &given)?;
+                let (plate, warning) =
+                    super::trial::table_plate(Some(given), &s.trial.borrow()).or_else(fail)?;
+                if let Some(w) = warning {
+                    eprintln!("{w}");
+                }
+                Ok(plate)
+            });
+        },
+    },
 ];
 
 fn register_unwrapfr(engine: &mut Engine, shared: &Rc<Shared>) {

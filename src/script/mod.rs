@@ -13,6 +13,7 @@ mod error;
 pub mod macros;
 pub mod paths;
 pub mod plotting;
+pub mod trial;
 
 pub use error::{Location, ScriptError};
 pub use macros::MacroDef;
@@ -111,6 +112,8 @@ pub struct Shared {
     max_memory: u64,
     /// Bytes `print` and `debug` wrote in this run.
     printed: Cell<u64>,
+    /// The `trial` map of the data folder (name and trial.toml).
+    pub(crate) trial: RefCell<rhai::Map>,
 }
 
 /// Most bytes `print` and `debug` may write in one run: past this a
@@ -172,6 +175,7 @@ impl Session {
             timeout: options.limits.timeout,
             max_memory: options.limits.max_memory,
             printed: Cell::new(0),
+            trial: RefCell::new(trial::metadata(&options.data_dir)),
         });
 
         let mut engine = Engine::new();
@@ -223,6 +227,9 @@ impl Session {
         debug_assert_eq!(CONSTANTS, ["pie", "g"]);
         self.scope.push_constant("pie", std::f64::consts::PI);
         self.scope.push_constant("g", G);
+        // The trial's metadata: a variable, so a script may replace it.
+        let trial = self.shared.trial.borrow().clone();
+        self.scope.push("trial", Dynamic::from_map(trial));
     }
 
     /// Forgets every frame and variable, keeping the engine and macros.
@@ -280,6 +287,7 @@ impl Session {
     /// writes in `out_dir`; frames and variables are forgotten (`reset`).
     /// Batch workers use this to keep one engine for many trials.
     pub fn retarget(&mut self, data_dir: PathBuf, out_dir: PathBuf) {
+        *self.shared.trial.borrow_mut() = trial::metadata(&data_dir);
         self.shared.sandbox.borrow_mut().retarget(data_dir, out_dir);
         self.reset();
     }
