@@ -1,0 +1,442 @@
+//! General filters for scripts: Butterworth designs as second-order
+//! sections (as `scipy.signal.butter(..., output="sos")`), causal filtering
+//! (`sosfilt`, `lfilter`), zero-phase filtering (`sosfiltfilt` with its
+//! default odd padding), and moving mean and median windows.
+//!
+//! The design follows SciPy's steps: the analog prototype's poles
+//! `-exp(iπ(2k − N + 1)/(2N))`, the frequency transform (low, high or band
+//! pass) at the pre-warped corner `2 fs tan(π f / fs)`, then the bilinear
+//! transform. The sections are paired nearest-pole-to-zero, ordered with the
+//! poles furthest from the unit circle first, the gain in the first section.
+//! The pairing need not match SciPy's bit for bit: the product is the same
+//! transfer function, so outputs agree to rounding (the fixtures in
+//! `tests/sigproc_scipy.rs` check 1e-9).
+
+use super::DspError;
+use rustfft::num_complex::Complex;
+use std::f64::consts::PI;
+
+type C64 = Complex<f64>;
+
+/// The highest Butterworth order accepted.
+pub const MAX_ORDER: usize = 20;
+
+/// One second-order section: `(b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Section {
+    pub b: [f64; 3],
+    pub a: [f64; 3],
+}
+
+/// Band of a Butterworth design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Band {
+    Low(f64),
+    High(f64),
+    /// Pass band from the first to the second frequency (Hz).
+    Pass(f64, f64),
+}
+
+impl Section {
+    /// The complex response at `z`.
+    fn response(&self, z: C64) -> C64 {
+        let zi = z.inv();
+        let num = self.b[0] + zi * (self.b[1] + zi * self.b[2]);
+        let den = self.a[0] + zi * (self.a[1] + zi * self.a[2]);
+        num / den
+    }
+}
+
+/// The complex frequency response of a cascade at `f_hz`.
+pub fn sos_response(sos: &[Section], f_hz: f64, sample_hz: f64) -> C64 {
+    let z = C64::from_polar(1.0, 2.0 * PI * f_hz / sample_hz);
+    sos.iter()
+        .fold(C64::new(1.0, 0.0), |acc, s| acc * s.response(z))
+}
+
+/// Designs an `order`-pole digital Butterworth filter at `sample_hz`.
+pub fn butter(order: usize, band: Band, sample_hz: f64) -> Result<Vec<Section>, DspError> {
+    if order == 0 || order > MAX_ORDER {
+        return Err(DspError::Design(format!(
+            "order {order} is not in 1..={MAX_ORDER}"
+        )));
+    }
+    if !(sample_hz.is_finite() && sample_hz > 0.0) {
+        return Err(DspError::Design(format!(
+            "the sample rate is {sample_hz} Hz: it must be a positive number"
+        )));
+    }
+    let nyquist = sample_hz / 2.0;
+    let check = |f: f64| {
+        if f.is_finite() && f > 0.0 && f < nyquist {
+            Ok(())
+        } else {
+            Err(DspError::Design(format!(
+                "corner {f} Hz must lie strictly between 0 and half the sample rate, {nyquist} Hz"
+            )))
+        }
+    };
+    // Pre-warped analog corners (bilinear transform with fs = sample_hz).
+    let fs2 = 2.0 * sample_hz;
+    let warp = |f: f64| fs2 * (PI * f / sample_hz).tan();
+    let n = order as i64;
+    let proto: Vec<C64> = (0..order as i64)
+        .map(|k| -C64::from_polar(1.0, PI * (2 * k - n + 1) as f64 / (2 * n) as f64))
+        .collect();
+    let (zeros, poles, gain): (Vec<C64>, Vec<C64>, f64) = match band {
+        Band::Low(f) => {
+            check(f)?;
+            let w = warp(f);
+            (
+                vec![],
+                proto.iter().map(|p| p * w).collect(),
+                w.powi(order as i32),
+            )
+        }
+        Band::High(f) => {
+            check(f)?;
+            let w = warp(f);
+            let poles: Vec<C64> = proto.iter().map(|p| w / p).collect();
+            // k_hp = real(prod(-z) / prod(-p)) with no zeros.
+            let k = proto
+                .iter()
+                .fold(C64::new(1.0, 0.0), |acc, p| acc / (-p))
+                .re;
+            (vec![C64::new(0.0, 0.0); order], poles, k)
+        }
+        Band::Pass(f1, f2) => {
+            check(f1)?;
+            check(f2)?;
+            if f1 >= f2 {
+                return Err(DspError::Design(format!(
+                    "the band's lower edge {f1} Hz must be below its upper edge {f2} Hz"
+                )));
+            }
+            let (w1, w2) = (warp(f1), warp(f2));
+            let bw = w2 - w1;
+            let w0 = (w1 * w2).sqrt();
+            let mut poles = Vec::with_capacity(2 * order);
+            for p in &proto {
+                let lp = p * (bw / 2.0);
+                let root = (lp * lp - w0 * w0).sqrt();
+                poles.push(lp + root);
+                poles.push(lp - root);
+            }
+            (
+                vec![C64::new(0.0, 0.0); order],
+                poles,
+                bw.powi(order as i32),
+            )
+        }
+    };
+    // Bilinear transform.
+    let degree = poles.len() - zeros.len();
+    let num = zeros
+        .iter()
+        .fold(C64::new(1.0, 0.0), |acc, z| acc * (fs2 - z));
+    let den = poles
+        .iter()
+        .fold(C64::new(1.0, 0.0), |acc, p| acc * (fs2 - p));
+    let k = gain * (num / den).re;
+    let mut zz: Vec<C64> = zeros.iter().map(|z| (fs2 + z) / (fs2 - z)).collect();
+    zz.extend(std::iter::repeat_n(C64::new(-1.0, 0.0), degree));
+    let pz: Vec<C64> = poles.iter().map(|p| (fs2 + p) / (fs2 - p)).collect();
+    Ok(zpk_to_sos(&zz, &pz, k))
+}
+
+/// Pairs poles and (real) zeros into second-order sections.
+fn zpk_to_sos(zeros: &[C64], poles: &[C64], gain: f64) -> Vec<Section> {
+    const TOL: f64 = 1e-12;
+    // Poles: one of each conjugate pair (upper half plane), and the reals.
+    let mut complex: Vec<C64> = poles.iter().copied().filter(|p| p.im > TOL).collect();
+    let mut reals: Vec<f64> = poles
+        .iter()
+        .filter(|p| p.im.abs() <= TOL)
+        .map(|p| p.re)
+        .collect();
+    // Groups of poles, each a section: furthest from the unit circle first.
+    let mut groups: Vec<Vec<C64>> = complex.drain(..).map(|p| vec![p, p.conj()]).collect();
+    reals.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+    for pair in reals.chunks(2) {
+        groups.push(pair.iter().map(|&r| C64::new(r, 0.0)).collect());
+    }
+    groups.sort_by(|a, b| {
+        let ra = a.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let rb = b.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        ra.total_cmp(&rb)
+    });
+    let mut zeros: Vec<f64> = zeros.iter().map(|z| z.re).collect();
+    let mut sections = Vec::with_capacity(groups.len());
+    for group in &groups {
+        // The zeros nearest this group's first pole.
+        let mut chosen = Vec::with_capacity(group.len());
+        for _ in 0..group.len() {
+            if zeros.is_empty() {
+                break;
+            }
+            let (i, _) = zeros
+                .iter()
+                .enumerate()
+                .map(|(i, &z)| (i, (group[0] - z).norm()))
+                .fold(
+                    (0, f64::INFINITY),
+                    |best, c| if c.1 < best.1 { c } else { best },
+                );
+            chosen.push(zeros.swap_remove(i));
+        }
+        let (a, b) = if group.len() == 2 {
+            let (p0, p1) = (group[0], group[1]);
+            let a = [1.0, -(p0 + p1).re, (p0 * p1).re];
+            let b = match chosen.as_slice() {
+                [z0, z1] => [1.0, -(z0 + z1), z0 * z1],
+                [z0] => [1.0, -z0, 0.0],
+                _ => [1.0, 0.0, 0.0],
+            };
+            (a, b)
+        } else {
+            let a = [1.0, -group[0].re, 0.0];
+            let b = match chosen.as_slice() {
+                [z0, ..] => [1.0, -z0, 0.0],
+                _ => [1.0, 0.0, 0.0],
+            };
+            (a, b)
+        };
+        sections.push(Section { b, a });
+    }
+    if let Some(first) = sections.first_mut() {
+        for b in &mut first.b {
+            *b *= gain;
+        }
+    }
+    sections
+}
+
+/// Filters `signal` through the cascade, each section in direct form II
+/// transposed from the given states (`zi[s]` for section `s`, zero when
+/// `None`), as `scipy.signal.sosfilt`.
+pub fn sosfilt(sos: &[Section], signal: &[f64], zi: Option<&[[f64; 2]]>) -> Vec<f64> {
+    let mut out = signal.to_vec();
+    for (s, sec) in sos.iter().enumerate() {
+        let [b0, b1, b2] = sec.b;
+        let [_, a1, a2] = sec.a;
+        let [mut z1, mut z2] = zi.map_or([0.0, 0.0], |z| z[s]);
+        for v in out.iter_mut() {
+            let x = *v;
+            let y = b0 * x + z1;
+            z1 = b1 * x - a1 * y + z2;
+            z2 = b2 * x - a2 * y;
+            *v = y;
+        }
+    }
+    out
+}
+
+/// The section states in steady state for a unit step, as
+/// `scipy.signal.sosfilt_zi`.
+pub fn sosfilt_zi(sos: &[Section]) -> Vec<[f64; 2]> {
+    let mut scale = 1.0;
+    sos.iter()
+        .map(|s| {
+            let [b0, b1, b2] = s.b;
+            let [_, a1, a2] = s.a;
+            let h = (b0 + b1 + b2) / (1.0 + a1 + a2);
+            let zi = [scale * (b1 + b2 - (a1 + a2) * h), scale * (b2 - a2 * h)];
+            scale *= h;
+            zi
+        })
+        .collect()
+}
+
+/// The padding `sosfiltfilt` uses by default.
+pub fn sosfiltfilt_padlen(sos: &[Section]) -> usize {
+    let zero_b2 = sos.iter().filter(|s| s.b[2] == 0.0).count();
+    let zero_a2 = sos.iter().filter(|s| s.a[2] == 0.0).count();
+    3 * (2 * sos.len() + 1 - zero_b2.min(zero_a2))
+}
+
+/// Odd extension by `n` points at each end: `2 x[0] − x[n..0]`, `x`,
+/// `2 x[-1] − x[-2..-n-2]`.
+fn odd_extend(x: &[f64], n: usize) -> Vec<f64> {
+    let len = x.len();
+    let mut ext = Vec::with_capacity(len + 2 * n);
+    ext.extend((1..=n).rev().map(|i| 2.0 * x[0] - x[i]));
+    ext.extend_from_slice(x);
+    ext.extend((1..=n).map(|i| 2.0 * x[len - 1] - x[len - 1 - i]));
+    ext
+}
+
+/// Zero-phase filtering forward then backward, as
+/// `scipy.signal.sosfiltfilt(sos, x)` (odd padding of `3 (2 sections + 1)`
+/// points less the first-order sections, steady-state initial states).
+pub fn sosfiltfilt(sos: &[Section], signal: &[f64]) -> Result<Vec<f64>, DspError> {
+    let pad = sosfiltfilt_padlen(sos);
+    if signal.len() <= pad {
+        return Err(DspError::Argument(format!(
+            "zero-phase filtering pads {pad} points at each end and needs more than {pad} \
+             points, found {}",
+            signal.len()
+        )));
+    }
+    let ext = odd_extend(signal, pad);
+    let zi = sosfilt_zi(sos);
+    let start = |x0: f64| -> Vec<[f64; 2]> { zi.iter().map(|z| [z[0] * x0, z[1] * x0]).collect() };
+    let mut y = sosfilt(sos, &ext, Some(&start(ext[0])));
+    y.reverse();
+    let mut y = sosfilt(sos, &y, Some(&start(y[0])));
+    y.reverse();
+    Ok(y[pad..pad + signal.len()].to_vec())
+}
+
+/// Direct-form filter `a[0] y[n] = Σ b[k] x[n−k] − Σ a[k] y[n−k]` from rest,
+/// as `scipy.signal.lfilter(b, a, x)`.
+pub fn lfilter(b: &[f64], a: &[f64], signal: &[f64]) -> Result<Vec<f64>, DspError> {
+    if b.is_empty() || a.is_empty() {
+        return Err(DspError::Argument(
+            "the coefficient arrays b and a must not be empty".into(),
+        ));
+    }
+    if a[0] == 0.0 {
+        return Err(DspError::Argument(
+            "the first denominator coefficient a[0] must not be 0".into(),
+        ));
+    }
+    if let Some(v) = b.iter().chain(a).find(|v| !v.is_finite()) {
+        return Err(DspError::Argument(format!(
+            "a coefficient is {v}, not a finite number"
+        )));
+    }
+    let n = b.len().max(a.len());
+    let mut bn = vec![0.0; n];
+    let mut an = vec![0.0; n];
+    for (i, v) in b.iter().enumerate() {
+        bn[i] = v / a[0];
+    }
+    for (i, v) in a.iter().enumerate() {
+        an[i] = v / a[0];
+    }
+    // Transposed direct form II with n − 1 states.
+    let mut z = vec![0.0; n];
+    let mut out = Vec::with_capacity(signal.len());
+    for &x in signal {
+        let y = bn[0] * x + z[0];
+        for k in 1..n {
+            z[k - 1] = bn[k] * x - an[k] * y + z[k];
+        }
+        out.push(y);
+    }
+    Ok(out)
+}
+
+/// The window `[i − before, i + after]` of a moving window of `n` points,
+/// centred as MATLAB's `movmean`: `before = n/2`, `after = (n−1)/2`, cut
+/// at the signal's ends ("shrink").
+fn window(n: usize) -> (usize, usize) {
+    (n / 2, (n - 1) / 2)
+}
+
+fn check_window(n: usize, len: usize) -> Result<(), DspError> {
+    if n == 0 || n > len {
+        return Err(DspError::Argument(format!(
+            "the window of {n} points must hold between 1 point and the signal's {len}"
+        )));
+    }
+    Ok(())
+}
+
+/// Moving mean over `n` points (the window shrinks at the ends), as
+/// MATLAB's `movmean(x, n)`.
+pub fn movmean(signal: &[f64], n: usize) -> Result<Vec<f64>, DspError> {
+    check_window(n, signal.len())?;
+    let (before, after) = window(n);
+    let len = signal.len();
+    // Prefix sums with Neumaier compensation: each mean is a difference of
+    // two sums, exact to about 1e-16 of the running magnitude.
+    let mut prefix = Vec::with_capacity(len + 1);
+    let (mut sum, mut comp) = (0.0f64, 0.0f64);
+    prefix.push(0.0);
+    for &v in signal {
+        let t = sum + v;
+        if sum.abs() >= v.abs() {
+            comp += (sum - t) + v;
+        } else {
+            comp += (v - t) + sum;
+        }
+        sum = t;
+        prefix.push(sum + comp);
+    }
+    Ok((0..len)
+        .map(|i| {
+            let lo = i.saturating_sub(before);
+            let hi = (i + after).min(len - 1);
+            (prefix[hi + 1] - prefix[lo]) / (hi + 1 - lo) as f64
+        })
+        .collect())
+}
+
+/// Moving median over `n` points (window as [`movmean`]; the mean of the
+/// two middle values for an even count), as MATLAB's `movmedian(x, n)`.
+pub fn movmedian(signal: &[f64], n: usize) -> Result<Vec<f64>, DspError> {
+    check_window(n, signal.len())?;
+    let (before, after) = window(n);
+    let len = signal.len();
+    let mut sorted: Vec<f64> = Vec::with_capacity(n);
+    let (mut lo, mut hi) = (0usize, 0usize); // window is signal[lo..hi]
+    let mut out = Vec::with_capacity(len);
+    for i in 0..len {
+        let want_lo = i.saturating_sub(before);
+        let want_hi = (i + after).min(len - 1) + 1;
+        while hi < want_hi {
+            let v = signal[hi];
+            let at = sorted.partition_point(|&s| s < v);
+            sorted.insert(at, v);
+            hi += 1;
+        }
+        while lo < want_lo {
+            let v = signal[lo];
+            let at = sorted.partition_point(|&s| s < v);
+            sorted.remove(at);
+            lo += 1;
+        }
+        let m = sorted.len();
+        out.push(if m % 2 == 1 {
+            sorted[m / 2]
+        } else {
+            0.5 * (sorted[m / 2 - 1] + sorted[m / 2])
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn low_pass_has_unit_dc_gain_and_half_power_at_the_corner() {
+        for order in 1..=8 {
+            let sos = butter(order, Band::Low(5.0), 100.0).unwrap();
+            assert!((sos_response(&sos, 0.0, 100.0).norm() - 1.0).abs() < 1e-12);
+            let at = sos_response(&sos, 5.0, 100.0).norm();
+            assert!((at - 0.5f64.sqrt()).abs() < 1e-12, "{order}: {at}");
+        }
+    }
+
+    #[test]
+    fn moving_windows_match_hand_values() {
+        let x = [1.0, 2.0, 9.0, 4.0, 5.0];
+        assert_eq!(movmean(&x, 3).unwrap(), [1.5, 4.0, 5.0, 6.0, 4.5]);
+        assert_eq!(movmedian(&x, 3).unwrap(), [1.5, 2.0, 4.0, 5.0, 4.5]);
+        // Even window: [i − 1, i].
+        assert_eq!(movmean(&x, 2).unwrap(), [1.0, 1.5, 5.5, 6.5, 4.5]);
+        assert!(movmean(&x, 0).is_err());
+        assert!(movmedian(&x, 6).is_err());
+    }
+
+    #[test]
+    fn lfilter_runs_a_difference_equation() {
+        // y[n] = x[n] + 0.5 y[n−1]
+        let y = lfilter(&[2.0], &[2.0, -1.0], &[1.0, 0.0, 0.0]).unwrap();
+        assert_eq!(y, [1.0, 0.5, 0.25]);
+        assert!(lfilter(&[1.0], &[0.0], &[1.0]).is_err());
+    }
+}

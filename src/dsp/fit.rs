@@ -1,0 +1,223 @@
+//! Least-squares fits for scripts: polynomials in x (as `numpy.polyfit`,
+//! highest power first), removal of a straight line (as
+//! `scipy.signal.detrend`), and a sine whose frequency may be unknown.
+
+use super::sine_fit::{fit_sine, SineFit};
+use super::DspError;
+use nalgebra::{DMatrix, DVector};
+
+/// The largest polynomial degree `polyfit` accepts.
+pub const MAX_DEGREE: usize = 12;
+
+/// Fits a polynomial of `degree` to (x, y); coefficients highest power
+/// first. Solved on x centred and scaled to [−1, 1] (by SVD, so a
+/// degenerate x is reported, not divided by), then expanded back to powers
+/// of x.
+pub fn polyfit(x: &[f64], y: &[f64], degree: usize) -> Result<Vec<f64>, DspError> {
+    if degree > MAX_DEGREE {
+        return Err(DspError::Argument(format!(
+            "degree {degree} is more than the largest allowed, {MAX_DEGREE}"
+        )));
+    }
+    if x.len() != y.len() || x.len() <= degree {
+        return Err(DspError::Argument(format!(
+            "a degree-{degree} fit needs more than {degree} points, found {}",
+            x.len().min(y.len())
+        )));
+    }
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    let centre = 0.5 * (lo + hi);
+    let half = 0.5 * (hi - lo);
+    if degree > 0 && half <= 0.0 {
+        return Err(DspError::Argument(
+            "every x is the same: a line or curve through them is undefined".into(),
+        ));
+    }
+    let scale = if half > 0.0 { half } else { 1.0 };
+    // Normal equations in the scaled variable (well conditioned on [−1, 1]).
+    let k = degree + 1;
+    let mut normal = DMatrix::<f64>::zeros(k, k);
+    let mut rhs = DVector::<f64>::zeros(k);
+    let mut powers = vec![0.0; 2 * k - 1];
+    for (&xv, &yv) in x.iter().zip(y) {
+        let u = (xv - centre) / scale;
+        let mut p = 1.0;
+        for (j, slot) in powers.iter_mut().enumerate() {
+            *slot += p;
+            if j < k {
+                rhs[j] += p * yv;
+            }
+            p *= u;
+        }
+    }
+    for i in 0..k {
+        for j in 0..k {
+            normal[(i, j)] = powers[i + j];
+        }
+    }
+    let svd = normal.svd(true, true);
+    let smax = svd.singular_values.max();
+    if svd.singular_values.min() <= smax * 1e-13 {
+        return Err(DspError::Argument(format!(
+            "the x values cannot determine a degree-{degree} polynomial (too few distinct x)"
+        )));
+    }
+    let c = svd
+        .solve(&rhs, 0.0)
+        .map_err(|e| DspError::Argument(e.to_string()))?;
+    // p(x) = Σ_j c_j ((x − centre)/scale)^j expanded in powers of x.
+    let mut coef = vec![0.0; k]; // coef[i] multiplies x^i
+    for j in 0..k {
+        let cj = c[j] / scale.powi(j as i32);
+        let mut binom = 1.0;
+        for (i, slot) in coef.iter_mut().enumerate().take(j + 1) {
+            // term C(j, i) x^i (−centre)^(j−i)
+            *slot += cj * binom * (-centre).powi((j - i) as i32);
+            binom = binom * (j - i) as f64 / (i + 1) as f64;
+        }
+    }
+    coef.reverse();
+    Ok(coef)
+}
+
+/// `y` less its least-squares straight line in the sample index.
+pub fn detrend(y: &[f64]) -> Result<Vec<f64>, DspError> {
+    let n = y.len();
+    if n < 2 {
+        return Err(DspError::Argument(format!(
+            "removing a line needs at least 2 points, found {n}"
+        )));
+    }
+    let mean_i = (n - 1) as f64 / 2.0;
+    let mean_y = y.iter().sum::<f64>() / n as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, &v) in y.iter().enumerate() {
+        let d = i as f64 - mean_i;
+        sxy += d * (v - mean_y);
+        sxx += d * d;
+    }
+    let slope = sxy / sxx;
+    Ok(y.iter()
+        .enumerate()
+        .map(|(i, &v)| v - mean_y - slope * (i as f64 - mean_i))
+        .collect())
+}
+
+/// A sine fit at a known frequency, or (`f_hz = 0`) at the frequency that
+/// minimises the residual: the largest bin of a Hann-windowed spectrum
+/// zero-padded 8 times, refined by golden-section search within one bin.
+/// Returns the fit and the frequency used.
+pub fn sinefit(
+    y: &[f64],
+    sample_hz: f64,
+    start_s: f64,
+    f_hz: f64,
+) -> Result<(SineFit, f64), DspError> {
+    if f_hz < 0.0 || !f_hz.is_finite() {
+        return Err(DspError::Argument(format!(
+            "the frequency is {f_hz} Hz: give a positive frequency, or 0 to estimate it"
+        )));
+    }
+    let nyquist = sample_hz / 2.0;
+    if f_hz > 0.0 {
+        if f_hz >= nyquist {
+            return Err(DspError::Argument(format!(
+                "the frequency {f_hz} Hz is not below half the sample rate, {nyquist} Hz"
+            )));
+        }
+        return Ok((fit_sine(y, sample_hz, start_s, f_hz)?, f_hz));
+    }
+    let n = y.len();
+    if n < 8 {
+        return Err(DspError::Argument(format!(
+            "estimating the frequency needs at least 8 points, found {n}"
+        )));
+    }
+    let len = (8 * n).next_power_of_two();
+    let mean = y.iter().sum::<f64>() / n as f64;
+    let w = super::welch::hann_periodic(n);
+    let mut buf: Vec<rustfft::num_complex::Complex<f64>> = y
+        .iter()
+        .zip(&w)
+        .map(|(v, w)| rustfft::num_complex::Complex::new((v - mean) * w, 0.0))
+        .collect();
+    buf.resize(len, rustfft::num_complex::Complex::new(0.0, 0.0));
+    rustfft::FftPlanner::<f64>::new()
+        .plan_fft_forward(len)
+        .process(&mut buf);
+    let (k, _) = buf[1..len / 2]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (i + 1, c.norm_sqr()))
+        .fold((1, f64::NEG_INFINITY), |b, c| if c.1 > b.1 { c } else { b });
+    let df = sample_hz / len as f64;
+    let bin = sample_hz / n as f64;
+    let cost = |f: f64| fit_sine(y, sample_hz, start_s, f).map(|s| s.rms_residual);
+    let f0 = k as f64 * df;
+    let (mut a, mut b) = (
+        (f0 - bin).max(df * 0.5),
+        (f0 + bin).min(nyquist * 0.999_999),
+    );
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (cost(c)?, cost(d)?);
+    for _ in 0..80 {
+        if (b - a) < 1e-12 * f0.max(1e-300) {
+            break;
+        }
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = cost(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = cost(d)?;
+        }
+    }
+    let f = 0.5 * (a + b);
+    Ok((fit_sine(y, sample_hz, start_s, f)?, f))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polyfit_recovers_a_cubic_far_from_zero() {
+        let x: Vec<f64> = (0..50).map(|i| 1000.0 + i as f64 * 0.1).collect();
+        let y: Vec<f64> = x.iter().map(|x| 2.0 - 0.5 * x + 0.001 * x * x).collect();
+        let p = polyfit(&x, &y, 2).unwrap();
+        assert!((p[0] - 0.001).abs() < 1e-9, "{p:?}");
+        assert!((p[1] + 0.5).abs() < 1e-6, "{p:?}");
+        assert!((p[2] - 2.0).abs() < 1e-3, "{p:?}");
+        assert!(polyfit(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0], 1).is_err());
+    }
+
+    #[test]
+    fn detrend_removes_a_line() {
+        let y: Vec<f64> = (0..10).map(|i| 3.0 + 0.5 * i as f64).collect();
+        assert!(detrend(&y).unwrap().iter().all(|v| v.abs() < 1e-12));
+    }
+
+    #[test]
+    fn sinefit_finds_an_unknown_frequency() {
+        let fs = 50.0;
+        let y: Vec<f64> = (0..1000)
+            .map(|i| 0.3 + 1.7 * (2.0 * std::f64::consts::PI * 3.37 * i as f64 / fs + 0.2).sin())
+            .collect();
+        let (fit, f) = sinefit(&y, fs, 0.0, 0.0).unwrap();
+        assert!((f - 3.37).abs() < 1e-8, "{f}");
+        assert!((fit.amplitude - 1.7).abs() < 1e-7);
+        assert!((fit.phase_rad - 0.2).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,342 @@
+//! Changing a signal's time base: polyphase resampling by a rational
+//! factor (as `scipy.signal.resample_poly`, Kaiser β = 5 anti-alias FIR),
+//! decimation (as `scipy.signal.decimate(x, q, ftype="fir")`, a Hamming FIR
+//! applied with zero phase), and interpolation of a uniformly sampled signal
+//! at arbitrary x values (linear, or the not-a-knot cubic spline of
+//! `scipy.interpolate.CubicSpline`).
+
+use super::DspError;
+
+/// The largest up or down factor `resample` accepts: the anti-alias filter
+/// has `20 · max(up, down) + 1` taps.
+pub const MAX_FACTOR: u64 = 10_000;
+
+/// Modified Bessel function of the first kind, order 0 (power series).
+fn bessel_i0(x: f64) -> f64 {
+    let q = x * x / 4.0;
+    let (mut term, mut sum) = (1.0, 1.0);
+    for k in 1..500 {
+        term *= q / (k * k) as f64;
+        sum += term;
+        if term < sum * 1e-17 {
+            break;
+        }
+    }
+    sum
+}
+
+fn sinc(x: f64) -> f64 {
+    if x == 0.0 {
+        1.0
+    } else {
+        let p = std::f64::consts::PI * x;
+        p.sin() / p
+    }
+}
+
+/// A symmetric window for an FIR design.
+#[derive(Debug, Clone, Copy)]
+pub enum FirWindow {
+    Kaiser(f64),
+    Hamming,
+}
+
+/// A low-pass FIR of `taps` points (odd) with its cut-off at `cutoff` times
+/// the Nyquist frequency, scaled to unit DC gain, as `scipy.signal.firwin`.
+pub fn firwin(taps: usize, cutoff: f64, window: FirWindow) -> Vec<f64> {
+    let alpha = (taps - 1) as f64 / 2.0;
+    let mut h: Vec<f64> = (0..taps)
+        .map(|n| {
+            let m = n as f64 - alpha;
+            let w = match window {
+                FirWindow::Kaiser(beta) => {
+                    let r = if alpha > 0.0 { m / alpha } else { 0.0 };
+                    bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / bessel_i0(beta)
+                }
+                FirWindow::Hamming => {
+                    if taps > 1 {
+                        0.54 - 0.46
+                            * (2.0 * std::f64::consts::PI * n as f64 / (taps - 1) as f64).cos()
+                    } else {
+                        1.0
+                    }
+                }
+            };
+            cutoff * sinc(cutoff * m) * w
+        })
+        .collect();
+    let s: f64 = h.iter().sum();
+    for v in &mut h {
+        *v /= s;
+    }
+    h
+}
+
+/// `up / down` in lowest terms for a ratio of rates, if one with both terms
+/// at most [`MAX_FACTOR`] gives it to 1e-9.
+pub fn rational(ratio: f64) -> Option<(u64, u64)> {
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return None;
+    }
+    // Continued fraction convergents.
+    let (mut h0, mut h1, mut k0, mut k1) = (0u64, 1u64, 1u64, 0u64);
+    let mut x = ratio;
+    for _ in 0..64 {
+        let a = x.floor();
+        if a > MAX_FACTOR as f64 * 2.0 {
+            break;
+        }
+        let a = a as u64;
+        let h2 = a.checked_mul(h1)?.checked_add(h0)?;
+        let k2 = a.checked_mul(k1)?.checked_add(k0)?;
+        if h2 > MAX_FACTOR || k2 > MAX_FACTOR {
+            break;
+        }
+        (h0, h1, k0, k1) = (h1, h2, k1, k2);
+        if ((h1 as f64 / k1 as f64) - ratio).abs() <= 1e-9 * ratio {
+            return Some((h1, k1));
+        }
+        let frac = x - a as f64;
+        if frac < 1e-15 {
+            break;
+        }
+        x = 1.0 / frac;
+    }
+    None
+}
+
+/// Upsamples by `up`, filters with `h` (centred, `h.len()` odd), keeps
+/// every `down`-th point: `scipy.signal.resample_poly(x, up, down,
+/// window=h)` once `h` is scaled by `up`.
+fn polyphase(x: &[f64], up: usize, down: usize, h: &[f64]) -> Vec<f64> {
+    let n_in = x.len();
+    let n_out = (n_in * up).div_ceil(down);
+    let half_len = (h.len() - 1) / 2;
+    let n_pre_pad = down - half_len % down;
+    let n_pre_remove = (half_len + n_pre_pad) / down;
+    let len = h.len();
+    (0..n_out)
+        .map(|i| {
+            let j = n_pre_remove + i;
+            // y[j] = Σ_n x[n] h[j·down − n_pre_pad − n·up]
+            let t = j * down - n_pre_pad;
+            let n_hi = (t / up).min(n_in - 1);
+            let n_lo = if t + 1 > len {
+                (t + 1 - len).div_ceil(up)
+            } else {
+                0
+            };
+            let mut acc = 0.0;
+            let mut n = n_lo;
+            while n <= n_hi {
+                acc += x[n] * h[t - n * up];
+                n += 1;
+            }
+            acc
+        })
+        .collect()
+}
+
+/// Resamples by `up / down` with a Kaiser (β = 5) anti-alias FIR of
+/// `20 max(up, down) + 1` taps, as `scipy.signal.resample_poly(x, up, down)`.
+/// The output holds `ceil(len · up / down)` points; its first is at the
+/// input's first.
+pub fn resample_poly(x: &[f64], up: u64, down: u64) -> Result<Vec<f64>, DspError> {
+    if x.is_empty() {
+        return Err(DspError::Argument("the signal is empty".into()));
+    }
+    if up == 0 || down == 0 || up > MAX_FACTOR || down > MAX_FACTOR {
+        return Err(DspError::Argument(format!(
+            "the factors {up}/{down} must lie in 1..={MAX_FACTOR}"
+        )));
+    }
+    let g = gcd(up, down);
+    let (up, down) = ((up / g) as usize, (down / g) as usize);
+    if up == 1 && down == 1 {
+        return Ok(x.to_vec());
+    }
+    let max_rate = up.max(down);
+    let mut h = firwin(
+        20 * max_rate + 1,
+        1.0 / max_rate as f64,
+        FirWindow::Kaiser(5.0),
+    );
+    for v in &mut h {
+        *v *= up as f64;
+    }
+    Ok(polyphase(x, up, down, &h))
+}
+
+/// Keeps every `q`-th point after a zero-phase Hamming FIR of `20 q + 1`
+/// taps with its cut-off at 1/q of Nyquist, as
+/// `scipy.signal.decimate(x, q, ftype="fir")`.
+pub fn decimate(x: &[f64], q: usize) -> Result<Vec<f64>, DspError> {
+    if q == 0 || q as u64 > MAX_FACTOR {
+        return Err(DspError::Argument(format!(
+            "the factor {q} must lie in 1..={MAX_FACTOR}"
+        )));
+    }
+    if x.is_empty() {
+        return Err(DspError::Argument("the signal is empty".into()));
+    }
+    if q == 1 {
+        return Ok(x.to_vec());
+    }
+    let h = firwin(20 * q + 1, 1.0 / q as f64, FirWindow::Hamming);
+    Ok(polyphase(x, 1, q, &h))
+}
+
+fn gcd(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+/// How to interpolate between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interp {
+    Linear,
+    /// Not-a-knot cubic spline.
+    Cubic,
+}
+
+/// The values of `y`, sampled at `x0 + i·dx`, at the points `at`. A point
+/// outside the samples (beyond rounding) is an error giving its index.
+pub fn interp(y: &[f64], x0: f64, dx: f64, at: &[f64], kind: Interp) -> Result<Vec<f64>, DspError> {
+    let n = y.len();
+    let min = match kind {
+        Interp::Linear => 2,
+        Interp::Cubic => 4,
+    };
+    if n < min {
+        return Err(DspError::Argument(format!(
+            "{} interpolation needs at least {min} samples, found {n}",
+            if kind == Interp::Linear {
+                "linear"
+            } else {
+                "cubic"
+            }
+        )));
+    }
+    if !(dx.is_finite() && dx > 0.0 && x0.is_finite()) {
+        return Err(DspError::Argument(format!(
+            "the sample step is {dx}: it must be positive"
+        )));
+    }
+    let last = (n - 1) as f64;
+    let m = match kind {
+        Interp::Linear => Vec::new(),
+        Interp::Cubic => spline_second_derivatives(y),
+    };
+    let mut out = Vec::with_capacity(at.len());
+    for (k, &x) in at.iter().enumerate() {
+        let mut u = (x - x0) / dx;
+        if !(u >= -1e-9 && u <= last + 1e-9) {
+            return Err(DspError::Argument(format!(
+                "point {} (x = {x}) lies outside the source's x range {x0} … {}",
+                k + 1,
+                x0 + last * dx
+            )));
+        }
+        u = u.clamp(0.0, last);
+        let i = (u.floor() as usize).min(n - 2);
+        let t = u - i as f64;
+        let v = match kind {
+            Interp::Linear => y[i] + t * (y[i + 1] - y[i]),
+            Interp::Cubic => {
+                let s = 1.0 - t;
+                m[i] * s * s * s / 6.0
+                    + m[i + 1] * t * t * t / 6.0
+                    + (y[i] - m[i] / 6.0) * s
+                    + (y[i + 1] - m[i + 1] / 6.0) * t
+            }
+        };
+        out.push(v);
+    }
+    Ok(out)
+}
+
+/// Second derivatives (per sample²) of the not-a-knot cubic spline through
+/// `y` at unit spacing; `y.len() ≥ 4`.
+fn spline_second_derivatives(y: &[f64]) -> Vec<f64> {
+    let n = y.len();
+    let r: Vec<f64> = (0..n)
+        .map(|i| {
+            if i == 0 || i == n - 1 {
+                0.0
+            } else {
+                6.0 * (y[i + 1] - 2.0 * y[i] + y[i - 1])
+            }
+        })
+        .collect();
+    let mut m = vec![0.0; n];
+    // Not-a-knot: M0 − 2M1 + M2 = 0 turns row 1 into 6 M1 = r1; the same at
+    // the other end. Rows 2..n−3: M[i−1] + 4 M[i] + M[i+1] = r[i].
+    m[1] = r[1] / 6.0;
+    m[n - 2] = r[n - 2] / 6.0;
+    if n > 4 {
+        // Thomas algorithm on rows 2..=n−3 with the known ends moved right.
+        let lo = 2;
+        let hi = n - 3;
+        let size = hi - lo + 1;
+        let mut c = vec![0.0; size];
+        let mut d = vec![0.0; size];
+        for (k, i) in (lo..=hi).enumerate() {
+            let mut rhs = r[i];
+            if i == lo {
+                rhs -= m[1];
+            }
+            if i == hi {
+                rhs -= m[n - 2];
+            }
+            let (prev_c, prev_d) = if k == 0 {
+                (0.0, 0.0)
+            } else {
+                (c[k - 1], d[k - 1])
+            };
+            let denom = 4.0 - prev_c;
+            c[k] = if i < hi { 1.0 / denom } else { 0.0 };
+            d[k] = (rhs - prev_d) / denom;
+        }
+        for k in (0..size).rev() {
+            let next = if k + 1 < size { m[lo + k + 1] } else { 0.0 };
+            m[lo + k] = d[k] - c[k] * next;
+        }
+    }
+    m[0] = 2.0 * m[1] - m[2];
+    m[n - 1] = 2.0 * m[n - 2] - m[n - 3];
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rational_ratios() {
+        assert_eq!(rational(0.03), Some((3, 100)));
+        assert_eq!(rational(2.0), Some((2, 1)));
+        assert_eq!(rational(1.0 / 3.0), Some((1, 3)));
+        assert_eq!(rational(std::f64::consts::PI), None);
+    }
+
+    #[test]
+    fn cubic_spline_reproduces_a_cubic() {
+        let y: Vec<f64> = (0..9)
+            .map(|i| (i as f64).powi(3) - 2.0 * i as f64)
+            .collect();
+        let at = [0.5, 3.25, 7.9];
+        let v = interp(&y, 0.0, 1.0, &at, Interp::Cubic).unwrap();
+        for (x, v) in at.iter().zip(v) {
+            assert!((v - (x.powi(3) - 2.0 * x)).abs() < 1e-9, "{x}: {v}");
+        }
+        assert!(interp(&y, 0.0, 1.0, &[8.5], Interp::Linear).is_err());
+    }
+
+    #[test]
+    fn bessel_i0_known_values() {
+        assert!((bessel_i0(0.0) - 1.0).abs() < 1e-15);
+        assert!((bessel_i0(5.0) - 27.239871823604442).abs() < 1e-12);
+    }
+}
