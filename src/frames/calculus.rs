@@ -44,7 +44,7 @@ impl Workspace {
                 }
             })
             .collect();
-        self.store("derivx", dest, &result, "the input was not finite")
+        self.store("derivx", src, dest, &result, "the input was not finite")
     }
 
     /// `integx S D`: cumulative trapezoidal integral per point, zero at the
@@ -59,7 +59,7 @@ impl Workspace {
             result.push(sum);
         }
         let dest = frame_number("integx", dest)?;
-        self.store("integx", dest, &result, "the integral overflowed")
+        self.store("integx", src, dest, &result, "the integral overflowed")
     }
 
     /// `shift S n D`: delays by `n` points, D[i] = S[i − n]. A fractional `n`
@@ -101,7 +101,7 @@ impl Workspace {
                 }
             })
             .collect();
-        self.store("shift", dest, &result, "the input was not finite")
+        self.store("shift", src, dest, &result, "the input was not finite")
     }
 
     /// `unwrapfr S D period`: removes the jumps of a wrapped angle (360 → 0
@@ -126,7 +126,7 @@ impl Workspace {
             result.push(v + offset);
         }
         let dest = frame_number("unwrapfr", dest)?;
-        self.store("unwrapfr", dest, &result, "the input was not finite")
+        self.store("unwrapfr", src, dest, &result, "the input was not finite")
     }
 
     /// `flyback S D`: mends the arm-angle samples (degrees) caught in the
@@ -139,7 +139,7 @@ impl Workspace {
         let mut angle_deg = self.values("flyback", src)?.to_vec();
         let mended = crate::dsp::flyback::repair_flybacks(&mut angle_deg).len();
         let dest = frame_number("flyback", dest)?;
-        self.store("flyback", dest, &angle_deg, "the input was not finite")?;
+        self.store("flyback", src, dest, &angle_deg, "the input was not finite")?;
         Ok(mended)
     }
 

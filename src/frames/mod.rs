@@ -16,9 +16,11 @@
 mod arithmetic;
 mod calculus;
 mod files;
+mod sigproc;
 mod stats;
 mod trig;
 
+pub use sigproc::WelchInfo;
 pub use stats::{Regression, Stats};
 
 use crate::io::IoError;
@@ -55,32 +57,54 @@ impl std::fmt::Display for PointRange {
     }
 }
 
-/// The x-axis labelling `setto` gives: point `first` is at `x_first`, point
-/// `last` at `x_last`, linear in between (and beyond).
+/// A frame's x axis: point `first` is at `x_first`, and each point is
+/// `step` further (linear in both directions), in `unit` ("" for points).
+/// `setto` gives every frame one; `setscale` gives one frame its own.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct XAxis {
     pub first: usize,
-    pub last: usize,
     pub x_first: f64,
-    pub x_last: f64,
+    pub step: f64,
+    pub unit: &'static str,
 }
 
 impl XAxis {
     /// Unlabelled frames count in points.
     pub const POINTS: XAxis = XAxis {
         first: 1,
-        last: 2,
         x_first: 1.0,
-        x_last: 2.0,
+        step: 1.0,
+        unit: "",
     };
+
+    /// Point 1 at `x0`, one `dx` per point.
+    pub fn uniform(x0: f64, dx: f64, unit: &'static str) -> XAxis {
+        XAxis {
+            first: 1,
+            x_first: x0,
+            step: dx,
+            unit,
+        }
+    }
+
+    /// A spectrum's axis: 0 Hz at point 1, `df` per point.
+    pub fn hz(df: f64) -> XAxis {
+        XAxis::uniform(0.0, df, "Hz")
+    }
+
+    /// The x step from one point to the next.
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// The same start (x at point 1) and unit with another step.
+    pub fn restep(&self, dx: f64) -> XAxis {
+        XAxis::uniform(self.x(1), dx, self.unit)
+    }
 
     /// The x value of a point.
     pub fn x(&self, point: usize) -> f64 {
-        if self.last == self.first {
-            return self.x_first;
-        }
-        let per_point = (self.x_last - self.x_first) / (self.last - self.first) as f64;
-        self.x_first + (point as f64 - self.first as f64) * per_point
+        self.x_first + (point as f64 - self.first as f64) * self.step
     }
 }
 
@@ -216,15 +240,44 @@ impl Workspace {
     pub fn setto(&mut self, x_first: f64, x_last: f64) -> FrameResult<()> {
         finite("setto", "x1", x_first)?;
         finite("setto", "x2", x_last)?;
+        // As MAGIC: point `first` at x1, point `last` at x2 (a one-point
+        // range labels every point x1).
+        let (first, last) = (self.range.first, self.range.last);
+        let step = if last == first {
+            0.0
+        } else {
+            (x_last - x_first) / (last - first) as f64
+        };
         self.x_axis = XAxis {
-            first: self.range.first,
-            last: self.range.last,
+            first,
             x_first,
-            x_last,
+            step,
+            unit: "s",
         };
         for frame in self.frames.iter_mut().flatten() {
             frame.x_axis = self.x_axis;
         }
+        Ok(())
+    }
+
+    /// `setscale F x0 dx unit`: frame F's own x axis, point 1 at `x0` and
+    /// `dx` per point (Igor's SetScale). Only F changes.
+    pub fn setscale(&mut self, frame: i64, x0: f64, dx: f64, unit: &str) -> FrameResult<()> {
+        let command = "setscale";
+        finite(command, "x0", x0)?;
+        finite(command, "dx", dx)?;
+        if dx <= 0.0 {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!("dx is {dx}: the step must be positive"),
+            });
+        }
+        let unit = intern_unit(command, unit)?;
+        let n = frame_number(command, frame)?;
+        let f = self.frames[n]
+            .as_mut()
+            .ok_or(FrameError::NeverWritten { command, frame: n })?;
+        f.x_axis = XAxis::uniform(x0, dx, unit);
         Ok(())
     }
 
@@ -320,9 +373,12 @@ impl Workspace {
     /// Writes `result` (one value per point of the range) into frame `dest`,
     /// after checking every value is finite. The frame keeps its other
     /// points; a new or short frame is extended with zeros.
+    /// A new destination takes the x axis of `src`, the command's first
+    /// source.
     fn store(
         &mut self,
         command: &'static str,
+        src: i64,
         dest: usize,
         result: &[f64],
         why: &'static str,
@@ -342,7 +398,9 @@ impl Workspace {
         if old_len < range.last {
             self.check_memory(command, dest, range.last, old_len)?;
         }
-        let x_axis = self.x_axis;
+        let x_axis = self
+            .frame(src.max(0) as usize)
+            .map_or(self.x_axis, |f| f.x_axis);
         let frame = self.frames[dest].get_or_insert_with(|| Frame {
             values: Vec::new(),
             x_axis,
@@ -367,7 +425,7 @@ impl Workspace {
     ) -> FrameResult<()> {
         let dest = frame_number(command, dest)?;
         let result: Vec<f64> = self.values(command, src)?.iter().map(|&v| f(v)).collect();
-        self.store(command, dest, &result, why)
+        self.store(command, src, dest, &result, why)
     }
 
     /// D = f(S) over the whole range at once, for functions computed several
@@ -382,7 +440,7 @@ impl Workspace {
     ) -> FrameResult<()> {
         let dest = frame_number(command, dest)?;
         let result = f(self.values(command, src)?);
-        self.store(command, dest, &result, why)
+        self.store(command, src, dest, &result, why)
     }
 
     /// D = f(A, B) point by point.
@@ -396,10 +454,27 @@ impl Workspace {
         f: impl Fn(f64, f64) -> f64,
     ) -> FrameResult<()> {
         let dest = frame_number(command, dest)?;
+        let (first, second) = (a, b);
         let a = self.values(command, a)?;
         let b = self.values(command, b)?;
+        // Point-by-point work on frames of different sampling is refused.
+        let step_a = self.frames[first as usize]
+            .as_ref()
+            .map_or(0.0, |f| f.x_axis.step());
+        let step_b = self.frames[second as usize]
+            .as_ref()
+            .map_or(0.0, |f| f.x_axis.step());
+        if !sigproc::same_step(step_a, step_b) {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "frames {first} and {second} have different x steps, {step_a} and {step_b}: \
+                     point-by-point work needs one sampling (resample or interp one first)"
+                ),
+            });
+        }
         let result: Vec<f64> = a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect();
-        self.store(command, dest, &result, why)
+        self.store(command, first, dest, &result, why)
     }
 }
 
@@ -412,6 +487,42 @@ pub fn frame_number(command: &'static str, number: i64) -> FrameResult<usize> {
         });
     }
     Ok(number as usize)
+}
+
+/// The longest x-axis unit `setscale` accepts.
+pub const MAX_UNIT_CHARS: usize = 16;
+
+/// Units are few and short: each distinct one is stored once for the life
+/// of the process (so `XAxis` stays `Copy`), at most 64 of them.
+pub(crate) fn intern_unit(command: &'static str, unit: &str) -> FrameResult<&'static str> {
+    use std::sync::Mutex;
+    const BUILT_IN: [&str; 5] = ["", "s", "Hz", "point", "deg"];
+    static TABLE: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
+    if let Some(u) = BUILT_IN.iter().find(|u| **u == unit) {
+        return Ok(u);
+    }
+    if unit.chars().count() > MAX_UNIT_CHARS || unit.chars().any(char::is_control) {
+        return Err(FrameError::Invalid {
+            command,
+            message: format!(
+                "the unit must be at most {MAX_UNIT_CHARS} printable characters, found {:?}",
+                unit.chars().take(40).collect::<String>()
+            ),
+        });
+    }
+    let mut table = TABLE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(u) = table.iter().find(|u| **u == unit) {
+        return Ok(u);
+    }
+    if table.len() >= 64 {
+        return Err(FrameError::Invalid {
+            command,
+            message: "more than 64 distinct units have been used: reuse one".into(),
+        });
+    }
+    let leaked: &'static str = Box::leak(unit.to_string().into_boxed_str());
+    table.push(leaked);
+    Ok(leaked)
 }
 
 /// Refuses NaN and infinite scalar arguments.

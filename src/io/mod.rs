@@ -9,6 +9,7 @@ pub mod ascii;
 pub mod atomic;
 pub mod csv;
 pub mod mg2;
+pub mod npy;
 
 use std::path::{Path, PathBuf};
 

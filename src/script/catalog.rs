@@ -4,6 +4,7 @@
 //! they cannot drift apart (a test checks each entry is callable).
 
 use super::args::{self, fail, RhaiResult};
+use super::sigproc as sp;
 use super::Shared;
 use crate::frames::FrameError;
 use crate::io::csv::CsvColumn;
@@ -19,6 +20,7 @@ pub enum Group {
     Trigonometry,
     Calculus,
     Statistics,
+    Signal,
     Rig,
     Figures,
 }
@@ -32,6 +34,7 @@ impl Group {
             Group::Trigonometry => "Trigonometry",
             Group::Calculus => "Calculus and delay",
             Group::Statistics => "Statistics",
+            Group::Signal => "Signal processing",
             Group::Rig => "Rig",
             Group::Figures => "Figures and spectra",
         }
@@ -49,7 +52,7 @@ pub struct Command {
     pub register: fn(&mut Engine, &Rc<Shared>),
 }
 
-fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
+pub(super) fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
     // The frame-memory limit is the user's to raise: name its option.
     let hint = match &e {
         FrameError::MemoryLimit { .. } => " (--max-frame-values)",
@@ -202,6 +205,9 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    sp::SETSCALE,
+    sp::XSTEP,
+    sp::XSTART,
     Command {
         name: "readi2",
         signature: "readi2(F, \"file.mg2\")",
@@ -316,6 +322,8 @@ pub static COMMANDS: &[Command] = &[
             );
         },
     },
+    sp::WRITENPY,
+    sp::READNPY,
     Command {
         name: "addc",
         signature: "addc(S, c, D)",
@@ -577,6 +585,28 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    sp::FMT,
+    sp::BUTTER,
+    sp::FILTFILT,
+    sp::LFILTER,
+    sp::MOVMEAN,
+    sp::MOVMEDIAN,
+    sp::WELCH,
+    sp::TFESTIMATE,
+    sp::COHERENCE,
+    sp::RESAMPLE,
+    sp::DECIMATE,
+    sp::INTERP,
+    sp::FINDDELAY,
+    sp::XCORR,
+    sp::SINEFIT,
+    sp::POLYFIT,
+    sp::DETREND,
+    sp::ALLAN,
+    sp::NOISE,
+    sp::FRAME,
+    sp::RAMP,
+    sp::FRLEN,
     Command {
         name: "armfit",
         signature: "armfit() -> #{omega0, period, residual_deg, repaired, filter_delay_s}",

@@ -13,6 +13,7 @@ mod error;
 pub mod macros;
 pub mod paths;
 pub mod plotting;
+mod sigproc;
 
 pub use error::{Location, ScriptError};
 pub use macros::MacroDef;

@@ -28,12 +28,14 @@ pub static PLOT_COMMANDS: &[(&str, &str)] = &[
     ("xrange(fig, x0, x1)", "fix the x range (data outside is cut off)"),
     ("yrange(fig, y0, y1)", "fix the left y range"),
     ("logy(fig)", "base-10 log left y axis"),
+    ("logx(fig)", "base-10 log x axis (Allan deviations, Bode plots)"),
+    ("series_xy(fig, X, Y, \"style\", \"label\")", "add frame Y against frame X, whole frames of one length (allan's τ and deviation, a gain against frequency)"),
     ("caption(fig, \"text\")", "text under the plot, word-wrapped"),
     ("bounds(fig, y)", "dashed reference lines at +y and -y (\"bounds ±y\" in the legend)"),
     ("refline(fig, y, \"label\")", "one dashed reference line at y (label \"\" keeps it out of the legend)"),
     ("delaybar(fig, x0, len, y, \"label\")", "a bar from x0 to x0+len at height y with the label above (delays, Figs. 24-26)"),
     ("save(fig, \"file.png\") -> path", "render the figure as PNG or SVG (by extension) into --out; returns the path written"),
-    ("powspec(S, D) -> #{resolution_hz, bins, peak_hz, total_power}", "one-sided PSD (Hann, 3 Hz sampling from the x labelling) of frame S over the range into frame D: point k+1 holds k*resolution_hz Hz"),
+    ("powspec(S, D) -> #{resolution_hz, bins, peak_hz, total_power}", "one-sided PSD (Hann, 3 Hz sampling from the x labelling) of frame S over the range into frame D: point k+1 holds k*resolution_hz Hz; D's x axis is set to Hz from 0, so plots show frequency"),
 ];
 
 /// A figure a script is building: shared, so `series(fig, ...)` changes it in place.
@@ -47,6 +49,17 @@ pub(crate) fn frame_xy(
     command: &'static str,
     number: i64,
 ) -> Result<(Vec<f64>, Vec<f64>), String> {
+    // A frame with an x axis of its own (a spectrum, a resampled frame,
+    // one given `setscale`) is drawn whole; frames on the global labelling
+    // over the point range, as MAGIC does.
+    if let Some(frame) = ws.frame(number.max(0) as usize) {
+        if frame.x_axis != ws.x_axis() {
+            let x = (1..=frame.values.len())
+                .map(|p| frame.x_axis.x(p))
+                .collect();
+            return Ok((x, frame.values.clone()));
+        }
+    }
     let y = ws
         .values(command, number)
         .map_err(|e| e.to_string())?
@@ -57,6 +70,40 @@ pub(crate) fn frame_xy(
         .map(|p| frame.x_axis.x(p))
         .collect();
     Ok((x, y))
+}
+
+/// The x-axis title a frame's unit asks for, when it is not seconds or
+/// points (which keep the figure's "Time (s)").
+fn unit_label(ws: &Workspace, number: i64) -> Option<String> {
+    let unit = ws.frame(number.max(0) as usize)?.x_axis.unit;
+    match unit {
+        "" | "s" => None,
+        "Hz" => Some("Frequency (Hz)".into()),
+        other => Some(format!("x ({other})")),
+    }
+}
+
+/// `series_xy(fig, X, Y, style, label)`: frame Y against frame X, whole.
+fn add_series_xy(shared: &Shared, values: [&Dynamic; 5]) -> RhaiResult<()> {
+    const C: &str = "series_xy";
+    let fig = figure_arg(C, values[0])?;
+    let xf = args::frame(C, "the X frame", values[1])?;
+    let yf = args::frame(C, "the Y frame", values[2])?;
+    let style = style(C, &args::text(C, "the style", values[3])?)?;
+    let label = args::text(C, "the label", values[4])?;
+    let ws = shared.ws.borrow();
+    let x = ws.whole(C, xf).map_err(|e| e.to_string()).or_else(fail)?;
+    let y = ws.whole(C, yf).map_err(|e| e.to_string()).or_else(fail)?;
+    if x.len() != y.len() {
+        return fail(format!(
+            "{C}: frames {xf} and {yf} hold {} and {} points: X and Y must be as long",
+            x.len(),
+            y.len()
+        ));
+    }
+    let series = Series::new(label, x.to_vec(), y.to_vec(), style);
+    fig.0.borrow_mut().push_series(series);
+    Ok(())
 }
 
 /// The sampling interval the frames' x labelling implies (1/3 s when unlabelled).
@@ -156,6 +203,9 @@ fn quick(shared: &Shared, values: &[Dynamic]) -> RhaiResult<String> {
     ));
     {
         let ws = shared.ws.borrow();
+        if let Some(label) = unit_label(&ws, frames[0]) {
+            fig.x_axis.label = label;
+        }
         for (i, &f) in frames.iter().enumerate() {
             let (x, y) = frame_xy(&ws, C, f).or_else(fail)?;
             let s = if i == 0 && frames.len() > 1 {
@@ -197,7 +247,13 @@ fn add_series(
     if right {
         s = s.on_right();
     }
-    fig.0.borrow_mut().push_series(s);
+    let mut fig = fig.0.borrow_mut();
+    if fig.series.is_empty() {
+        if let Some(label) = unit_label(&shared.ws.borrow(), frame) {
+            fig.x_axis.label = label;
+        }
+    }
+    fig.push_series(s);
     Ok(())
 }
 
@@ -325,6 +381,18 @@ pub fn register(engine: &mut Engine, shared: &Rc<Shared>) {
     range_setter!("xrange", x_axis);
     range_setter!("yrange", y_left);
 
+    engine.register_fn("logx", |f: Dynamic| -> RhaiResult<()> {
+        let fig = figure_arg("logx", &f)?;
+        fig.0.borrow_mut().x_axis.scale = crate::plot::Scale::Log;
+        Ok(())
+    });
+    let s = shared.clone();
+    engine.register_fn(
+        "series_xy",
+        move |f: Dynamic, x: Dynamic, y: Dynamic, st: Dynamic, l: Dynamic| {
+            add_series_xy(&s, [&f, &x, &y, &st, &l])
+        },
+    );
     engine.register_fn("logy", |f: Dynamic| -> RhaiResult<()> {
         let fig = figure_arg("logy", &f)?;
         fig.0.borrow_mut().y_left.scale = crate::plot::Scale::Log;
@@ -391,8 +459,9 @@ pub fn register(engine: &mut Engine, shared: &Rc<Shared>) {
             m.insert("bins".into(), (spectrum.psd.len() as i64).into());
             m.insert("peak_hz".into(), spectrum.peak_frequency_hz().into());
             m.insert("total_power".into(), spectrum.total_power().into());
+            let axis = crate::frames::XAxis::hz(spectrum.resolution_hz());
             s.ws.borrow_mut()
-                .set_frame(C, d, spectrum.psd)
+                .put(C, d, spectrum.psd, axis)
                 .or_else(|e| fail(e.to_string()))?;
             Ok(m)
         },

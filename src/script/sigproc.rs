@@ -1,0 +1,658 @@
+//! The signal-processing commands' entries of the command table (listed in
+//! `catalog::COMMANDS`), each with its registration beside it: a thin
+//! binding over `Workspace` methods in `src/frames/sigproc.rs`.
+
+use super::args::{self, fail, RhaiResult};
+use super::catalog::{frame_err, Command, Group};
+use crate::dsp::filter::Band;
+use rhai::{Array, Dynamic, Map};
+
+const WHOLE: &str = "Works on whole frames, whatever the point range: every point the \
+source holds is read, and the destination is replaced whole.";
+
+/// The numbers of a Rhai array (integers or floats), naming the command.
+fn numbers(command: &str, what: &str, value: &Dynamic) -> RhaiResult<Vec<f64>> {
+    if !value.is_array() {
+        return fail(format!(
+            "{command}: {what} must be an array of numbers such as [1.0, 0.5], found {}",
+            value.type_name()
+        ));
+    }
+    let array: Array = value.clone().into_array().expect("checked");
+    array
+        .iter()
+        .enumerate()
+        .map(|(i, v)| args::number(command, &format!("{what}[{i}]"), v))
+        .collect()
+}
+
+/// The band of `butter`/`filtfilt` from the corner argument and type.
+fn band(command: &str, fc: &Dynamic, kind: &Dynamic) -> RhaiResult<Band> {
+    let kind = args::text(command, "the filter type", kind)?;
+    match kind.to_ascii_lowercase().as_str() {
+        "low" | "lowpass" => Ok(Band::Low(args::number(
+            command,
+            "the corner frequency (Hz)",
+            fc,
+        )?)),
+        "high" | "highpass" => Ok(Band::High(args::number(
+            command,
+            "the corner frequency (Hz)",
+            fc,
+        )?)),
+        "band" | "bandpass" => {
+            let edges = numbers(command, "the band edges (Hz)", fc)?;
+            match edges.as_slice() {
+                [f1, f2] => Ok(Band::Pass(*f1, *f2)),
+                _ => fail(format!(
+                    "{command}: a band filter takes its two edges as [f1, f2], found {} numbers",
+                    edges.len()
+                )),
+            }
+        }
+        other => fail(format!(
+            "{command}: the filter type must be \"low\", \"high\" or \"band\", found \"{other}\""
+        )),
+    }
+}
+
+macro_rules! butter_like {
+    ($name:literal, $zero_phase:expr) => {
+        |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn(
+                $name,
+                move |a: Dynamic,
+                      d: Dynamic,
+                      order: Dynamic,
+                      fc: Dynamic,
+                      kind: Dynamic|
+                      -> RhaiResult<()> {
+                    let a = args::frame($name, "the source frame", &a)?;
+                    let d = args::frame($name, "the destination frame", &d)?;
+                    let order = args::integer($name, "the order", &order)?;
+                    let band = band($name, &fc, &kind)?;
+                    s.ws.borrow_mut()
+                        .butter($name, a, d, order, band, $zero_phase)
+                        .map_err(frame_err)
+                },
+            );
+        }
+    };
+}
+
+macro_rules! frames_and_count {
+    ($name:literal, $what:literal, |$ws:ident, $a:ident, $d:ident, $n:ident| $body:expr) => {
+        |engine, shared| {
+            let s = shared.clone();
+            engine.register_fn(
+                $name,
+                move |a: Dynamic, d: Dynamic, n: Dynamic| -> RhaiResult<()> {
+                    let $a = args::frame($name, "the source frame", &a)?;
+                    let $d = args::frame($name, "the destination frame", &d)?;
+                    let $n = args::integer($name, $what, &n)?;
+                    let mut $ws = s.ws.borrow_mut();
+                    $body.map_err(frame_err)
+                },
+            );
+        }
+    };
+}
+
+pub(super) const SETSCALE: Command = Command {
+    name: "setscale",
+    signature: "setscale(F, x0, dx, \"unit\")",
+    group: Group::Range,
+    summary: "give frame F its own x axis: point 1 at x0, dx per point, in unit (Igor's SetScale)",
+    rules: "dx must be positive. Only frame F changes; a later `setto` relabels every frame \
+            again. The step is the sampling interval the signal-processing commands use (1/dx \
+            is the rate in Hz when the unit is \"s\"). The unit is at most 16 characters; plots, \
+            `:frames` and CSV show it.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "setscale",
+            move |f: Dynamic, x0: Dynamic, dx: Dynamic, unit: Dynamic| -> RhaiResult<()> {
+                const C: &str = "setscale";
+                let f = args::frame(C, "the frame", &f)?;
+                let x0 = args::number(C, "x0", &x0)?;
+                let dx = args::number(C, "dx", &dx)?;
+                let unit = args::text(C, "the unit", &unit)?;
+                s.ws.borrow_mut()
+                    .setscale(f, x0, dx, &unit)
+                    .map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const XSTEP: Command = Command {
+    name: "xstep",
+    signature: "xstep(F) -> dx",
+    group: Group::Range,
+    summary: "the x step of frame F (its sampling interval)",
+    rules: "From `setscale`, `setto`, a reader's time column, or the command that made F.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("xstep", move |f: Dynamic| -> RhaiResult<f64> {
+            let f = args::frame("xstep", "the frame", &f)?;
+            Ok(s.ws.borrow().axis_of("xstep", f).map_err(frame_err)?.step())
+        });
+    },
+};
+
+pub(super) const XSTART: Command = Command {
+    name: "xstart",
+    signature: "xstart(F) -> x0",
+    group: Group::Range,
+    summary: "the x value of frame F's first point",
+    rules: "As `xstep`.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("xstart", move |f: Dynamic| -> RhaiResult<f64> {
+            let f = args::frame("xstart", "the frame", &f)?;
+            Ok(s.ws.borrow().axis_of("xstart", f).map_err(frame_err)?.x(1))
+        });
+    },
+};
+
+pub(super) const BUTTER: Command = Command {
+    name: "butter",
+    signature: "butter(S, D, order, fc_hz, \"low\"|\"high\"|\"band\")",
+    group: Group::Signal,
+    summary: "causal Butterworth filter at S's own sample rate (as SciPy's butter(..., output=\"sos\") + sosfilt)",
+    rules: "For \"band\" give the edges as an array: `butter(1, 2, 4, [0.5, 5.0], \"band\")` (a \
+            band design has 2·order poles, as SciPy's). Order 1 to 20; corners strictly between \
+            0 and half the sample rate, which is 1 / xstep(S). Second-order sections in direct \
+            form II transposed, starting from rest. Works on whole frames, whatever the point \
+            range; D gets S's x axis.",
+    register: butter_like!("butter", false),
+};
+
+pub(super) const FILTFILT: Command = Command {
+    name: "filtfilt",
+    signature: "filtfilt(S, D, order, fc_hz, \"low\"|\"high\"|\"band\")",
+    group: Group::Signal,
+    summary: "zero-phase Butterworth filter, forward then backward (as SciPy's sosfiltfilt)",
+    rules: "Arguments as `butter`. SciPy's defaults: odd extension of 3·(2·sections + 1) points \
+            at each end (less one per first-order section), each pass started in steady state \
+            on its first value; the gain is the square of butter's and the phase is zero. S must \
+            hold more points than the padding. Whole frames.",
+    register: butter_like!("filtfilt", true),
+};
+
+pub(super) const LFILTER: Command = Command {
+    name: "lfilter",
+    signature: "lfilter(S, D, b, a)",
+    group: Group::Signal,
+    summary: "D = the filter b(z)/a(z) applied to S from rest (as SciPy's lfilter), b and a arrays",
+    rules: "a[0] y[n] = Σ b[k] x[n−k] − Σ_{k≥1} a[k] y[n−k]; a[0] may not be 0. `lfilter(1, 2, \
+            [0.5, 0.5], [1.0])` is a two-point mean. Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "lfilter",
+            move |a: Dynamic, d: Dynamic, b: Dynamic, den: Dynamic| -> RhaiResult<()> {
+                const C: &str = "lfilter";
+                let a = args::frame(C, "the source frame", &a)?;
+                let d = args::frame(C, "the destination frame", &d)?;
+                let b = numbers(C, "b", &b)?;
+                let den = numbers(C, "a", &den)?;
+                s.ws.borrow_mut().lfilter(a, d, &b, &den).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const MOVMEAN: Command = Command {
+    name: "movmean",
+    signature: "movmean(S, D, n)",
+    group: Group::Signal,
+    summary: "moving mean over n points, centred (as MATLAB's movmean)",
+    rules: "The window is points i − ⌊n/2⌋ … i + ⌊(n−1)/2⌋, shortened at the ends (MATLAB's \
+            \"shrink\"). 1 ≤ n ≤ frlen(S). Whole frames.",
+    register: frames_and_count!("movmean", "the window", |ws, a, d, n| ws
+        .moving("movmean", a, d, n)),
+};
+
+pub(super) const MOVMEDIAN: Command = Command {
+    name: "movmedian",
+    signature: "movmedian(S, D, n)",
+    group: Group::Signal,
+    summary: "moving median over n points (window as movmean)",
+    rules: "An even count takes the mean of the two middle values. Removes spikes that a mean \
+            would smear. Whole frames.",
+    register: frames_and_count!("movmedian", "the window", |ws, a, d, n| ws.moving(
+        "movmedian",
+        a,
+        d,
+        n
+    )),
+};
+
+pub(super) const WELCH: Command = Command {
+    name: "welch",
+    signature: "welch(S, D, nperseg) -> #{resolution_hz, segments, peak_hz, total_power}",
+    group: Group::Signal,
+    summary: "averaged one-sided PSD (units²/Hz) of S into D, x in Hz from 0 (as SciPy's welch)",
+    rules: "SciPy's defaults: periodic Hann window of nperseg points, 50 % overlap, each \
+            segment's mean removed, density scaling, mean of the segments, only whole segments. \
+            D holds nperseg/2 + 1 points, point k+1 at k·resolution_hz. `total_power` is \
+            Σ PSD·df, the windowed mean square (Parseval). Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "welch",
+            move |a: Dynamic, d: Dynamic, n: Dynamic| -> RhaiResult<Map> {
+                const C: &str = "welch";
+                let a = args::frame(C, "the source frame", &a)?;
+                let d = args::frame(C, "the destination frame", &d)?;
+                let n = args::integer(C, "nperseg", &n)?;
+                let info = s.ws.borrow_mut().welch(a, d, n).map_err(frame_err)?;
+                let mut m = Map::new();
+                m.insert("resolution_hz".into(), info.resolution_hz.into());
+                m.insert("segments".into(), (info.segments as i64).into());
+                m.insert("peak_hz".into(), info.peak_hz.into());
+                m.insert("total_power".into(), info.total_power.into());
+                Ok(m)
+            },
+        );
+    },
+};
+
+pub(super) const TFESTIMATE: Command = Command {
+    name: "tfestimate",
+    signature: "tfestimate(In, Out, Dgain, Dphase, nperseg) -> resolution_hz",
+    group: Group::Signal,
+    summary: "transfer function Out/In (H1 = Pxy/Pxx, Welch averaged): gain into Dgain, phase (deg, unwrapped) into Dphase",
+    rules: "Welch settings as `welch`; In and Out must share a step and a length. The phase is \
+            unwrapped from DC upward; a lag gives a negative phase. With `coherence`, a Bode \
+            plot of a sensor from one trial. Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "tfestimate",
+            move |i: Dynamic, o: Dynamic, g: Dynamic, p: Dynamic, n: Dynamic| -> RhaiResult<f64> {
+                const C: &str = "tfestimate";
+                let i = args::frame(C, "the input frame", &i)?;
+                let o = args::frame(C, "the output frame", &o)?;
+                let g = args::frame(C, "the gain frame", &g)?;
+                let p = args::frame(C, "the phase frame", &p)?;
+                let n = args::integer(C, "nperseg", &n)?;
+                s.ws.borrow_mut().tfestimate(i, o, g, p, n).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const COHERENCE: Command = Command {
+    name: "coherence",
+    signature: "coherence(In, Out, D, nperseg) -> resolution_hz",
+    group: Group::Signal,
+    summary: "magnitude-squared coherence |Pxy|²/(Pxx·Pyy) into D, x in Hz (as SciPy's coherence)",
+    rules: "Welch settings as `welch`; 1 where Out is a linear response of In without noise. \
+            Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "coherence",
+            move |i: Dynamic, o: Dynamic, d: Dynamic, n: Dynamic| -> RhaiResult<f64> {
+                const C: &str = "coherence";
+                let i = args::frame(C, "the input frame", &i)?;
+                let o = args::frame(C, "the output frame", &o)?;
+                let d = args::frame(C, "the destination frame", &d)?;
+                let n = args::integer(C, "nperseg", &n)?;
+                s.ws.borrow_mut().coherence(i, o, d, n).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const RESAMPLE: Command = Command {
+    name: "resample",
+    signature: "resample(S, D, rate_hz)",
+    group: Group::Signal,
+    summary: "S at a new sample rate, anti-aliased (as SciPy's resample_poly)",
+    rules: "The new rate over S's (1 / xstep) must be a ratio up/down of integers up to 10000 \
+            (100 Hz → 3 Hz is 3/100). Kaiser (β = 5) FIR of 20·max(up, down) + 1 taps, cut-off \
+            at the lower Nyquist; ceil(n·up/down) points, the first at S's first x. Whole \
+            frames; D's step is 1 / rate_hz.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "resample",
+            move |a: Dynamic, d: Dynamic, r: Dynamic| -> RhaiResult<()> {
+                const C: &str = "resample";
+                let a = args::frame(C, "the source frame", &a)?;
+                let d = args::frame(C, "the destination frame", &d)?;
+                let r = args::number(C, "the rate (Hz)", &r)?;
+                s.ws.borrow_mut().resample(a, d, r).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const DECIMATE: Command = Command {
+    name: "decimate",
+    signature: "decimate(S, D, q)",
+    group: Group::Signal,
+    summary: "every q-th point of S after a zero-phase anti-alias FIR (as SciPy's decimate(x, q, ftype=\"fir\"))",
+    rules: "Hamming FIR of 20·q + 1 taps, cut-off at 1/q of Nyquist, applied centred. \
+            ceil(n/q) points; D's step is q·xstep(S). Whole frames.",
+    register: frames_and_count!("decimate", "the factor q", |ws, a, d, n| ws.decimate(a, d, n)),
+};
+
+pub(super) const INTERP: Command = Command {
+    name: "interp",
+    signature: "interp(S, T, D)",
+    group: Group::Signal,
+    summary: "S at the x values of frame T, linearly; interp(S, T, D, \"cubic\") with a not-a-knot cubic spline",
+    rules: "D gets T's length and x axis. An x of T outside S's x range is an error naming the \
+            point. The cubic is SciPy's CubicSpline default (not-a-knot) and needs 4 points. \
+            Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "interp",
+            move |a: Dynamic, t: Dynamic, d: Dynamic| -> RhaiResult<()> {
+                const C: &str = "interp";
+                let a = args::frame(C, "the source frame", &a)?;
+                let t = args::frame(C, "the frame giving the x values", &t)?;
+                let d = args::frame(C, "the destination frame", &d)?;
+                s.ws.borrow_mut().interp(a, t, d, false).map_err(frame_err)
+            },
+        );
+        let s = shared.clone();
+        engine.register_fn(
+            "interp",
+            move |a: Dynamic, t: Dynamic, d: Dynamic, kind: Dynamic| -> RhaiResult<()> {
+                const C: &str = "interp";
+                let a = args::frame(C, "the source frame", &a)?;
+                let t = args::frame(C, "the frame giving the x values", &t)?;
+                let d = args::frame(C, "the destination frame", &d)?;
+                let kind = args::text(C, "the kind", &kind)?;
+                let cubic = match kind.as_str() {
+                    "linear" => false,
+                    "cubic" => true,
+                    other => {
+                        return fail(format!(
+                            "interp: the kind must be \"linear\" or \"cubic\", found \"{other}\""
+                        ))
+                    }
+                };
+                s.ws.borrow_mut().interp(a, t, d, cubic).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const FINDDELAY: Command = Command {
+    name: "finddelay",
+    signature: "finddelay(A, B) -> #{lag_s, r}",
+    group: Group::Signal,
+    summary: "how far B lags A (x units, positive when B is later), by cross-correlation with sub-sample refinement",
+    rules: "Means removed; the largest correlation's lag, refined on the band-limited \
+            interpolation of the correlation (Newton on its slope), so a fractional lag of a \
+            smooth signal comes out within a hundredth of a sample. `r` is the correlation \
+            coefficient there. A and B must share a step; their first x values are taken into \
+            account. Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("finddelay", move |a: Dynamic, b: Dynamic| -> RhaiResult<Map> {
+            let a = args::frame("finddelay", "the first frame", &a)?;
+            let b = args::frame("finddelay", "the second frame", &b)?;
+            let (lag, r) = s.ws.borrow().finddelay(a, b).map_err(frame_err)?;
+            let mut m = Map::new();
+            m.insert("lag_s".into(), lag.into());
+            m.insert("r".into(), r.into());
+            Ok(m)
+        });
+    },
+};
+
+pub(super) const XCORR: Command = Command {
+    name: "xcorr",
+    signature: "xcorr(A, B, D)",
+    group: Group::Signal,
+    summary: "full cross-correlation D(τ) = Σ A[n]·B[n+τ], x in lag units from −(frlen(A) − 1)·dx",
+    rules: "Raw sums (no mean removal, no scaling; as numpy.correlate(B, A, \"full\")), by FFT; \
+            frlen(A) + frlen(B) − 1 points. The peak lies at finddelay's lag. Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "xcorr",
+            move |a: Dynamic, b: Dynamic, d: Dynamic| -> RhaiResult<()> {
+                let a = args::frame("xcorr", "the first frame", &a)?;
+                let b = args::frame("xcorr", "the second frame", &b)?;
+                let d = args::frame("xcorr", "the destination frame", &d)?;
+                s.ws.borrow_mut().xcorr(a, b, d).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const SINEFIT: Command = Command {
+    name: "sinefit",
+    signature: "sinefit(S, f_hz) -> #{amplitude, phase_deg, offset, residual_rms, f_hz}",
+    group: Group::Signal,
+    summary: "least-squares offset + amplitude·sin(2π f x + phase) at a known frequency; f_hz = 0 estimates it",
+    rules: "x from S's axis, so the phase is at x = 0. With f_hz = 0 the frequency is the Hann \
+            spectrum's peak refined to the least residual; `f_hz` returns the frequency used. \
+            Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("sinefit", move |a: Dynamic, f: Dynamic| -> RhaiResult<Map> {
+            let a = args::frame("sinefit", "the frame", &a)?;
+            let f = args::number("sinefit", "the frequency (Hz)", &f)?;
+            let (fit, f) = s.ws.borrow().sinefit(a, f).map_err(frame_err)?;
+            let mut m = Map::new();
+            m.insert("amplitude".into(), fit.amplitude.into());
+            m.insert("phase_deg".into(), fit.phase_rad.to_degrees().into());
+            m.insert("offset".into(), fit.offset.into());
+            m.insert("residual_rms".into(), fit.rms_residual.into());
+            m.insert("f_hz".into(), f.into());
+            Ok(m)
+        });
+    },
+};
+
+pub(super) const POLYFIT: Command = Command {
+    name: "polyfit",
+    signature: "polyfit(S, degree) -> array",
+    group: Group::Signal,
+    summary: "least-squares polynomial in x (S's axis), coefficients highest power first (as numpy.polyfit)",
+    rules: "Degree 0 to 12, fewer than the points. Solved on x scaled to [−1, 1], so a time axis \
+            far from 0 stays accurate. Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("polyfit", move |a: Dynamic, n: Dynamic| -> RhaiResult<Array> {
+            let a = args::frame("polyfit", "the frame", &a)?;
+            let n = args::integer("polyfit", "the degree", &n)?;
+            let c = s.ws.borrow().polyfit(a, n).map_err(frame_err)?;
+            Ok(c.into_iter().map(Dynamic::from_float).collect())
+        });
+    },
+};
+
+pub(super) const DETREND: Command = Command {
+    name: "detrend",
+    signature: "detrend(S, D)",
+    group: Group::Signal,
+    summary: "D = S less its least-squares straight line (as SciPy's detrend)",
+    rules: WHOLE,
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("detrend", move |a: Dynamic, d: Dynamic| -> RhaiResult<()> {
+            let a = args::frame("detrend", "the source frame", &a)?;
+            let d = args::frame("detrend", "the destination frame", &d)?;
+            s.ws.borrow_mut().detrend(a, d).map_err(frame_err)
+        });
+    },
+};
+
+pub(super) const ALLAN: Command = Command {
+    name: "allan",
+    signature: "allan(S, Dadev, Dtau) -> count",
+    group: Group::Signal,
+    summary: "overlapping Allan deviation (IEEE Std 952) of S into Dadev, its τ (s) into Dtau",
+    rules: "τ = m·xstep(S) for m = 1, 2, 4, … up to a tenth of the record; returns how many. \
+            White noise of density N falls as N/√τ, a rate random walk K rises as K·√(τ/3). \
+            Draw with `series_xy(fig, Dtau, Dadev, …)`, `logx`, `logy`. Whole frames.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "allan",
+            move |a: Dynamic, d: Dynamic, t: Dynamic| -> RhaiResult<i64> {
+                let a = args::frame("allan", "the source frame", &a)?;
+                let d = args::frame("allan", "the deviation frame", &d)?;
+                let t = args::frame("allan", "the τ frame", &t)?;
+                Ok(s.ws.borrow_mut().allan(a, d, t).map_err(frame_err)? as i64)
+            },
+        );
+    },
+};
+
+pub(super) const NOISE: Command = Command {
+    name: "noise",
+    signature: "noise(D, n, sigma, seed)",
+    group: Group::Signal,
+    summary: "n normal deviates of standard deviation sigma into D, the same for the same seed",
+    rules: "ChaCha8 from the seed, Box-Muller. D is replaced whole, on the current x axis \
+            (`setto`'s, else points); give it a rate with `setscale`.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "noise",
+            move |d: Dynamic, n: Dynamic, sigma: Dynamic, seed: Dynamic| -> RhaiResult<()> {
+                const C: &str = "noise";
+                let d = args::frame(C, "the destination frame", &d)?;
+                let n = args::integer(C, "the length", &n)?;
+                let sigma = args::number(C, "sigma", &sigma)?;
+                let seed = args::integer(C, "the seed", &seed)?;
+                s.ws.borrow_mut()
+                    .noise(d, n, sigma, seed)
+                    .map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const FRAME: Command = Command {
+    name: "frame",
+    signature: "frame(D, array)",
+    group: Group::Signal,
+    summary: "make frame D from an array of numbers (the reverse of frar)",
+    rules: "D is replaced whole (point 1 is the array's first value), on the current x axis. \
+            Text, NaN and infinities are refused, naming the index.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("frame", move |d: Dynamic, a: Dynamic| -> RhaiResult<()> {
+            let d = args::frame("frame", "the destination frame", &d)?;
+            let values = numbers("frame", "the array", &a)?;
+            s.ws.borrow_mut()
+                .frame_from("frame", d, values)
+                .map_err(frame_err)
+        });
+    },
+};
+
+pub(super) const RAMP: Command = Command {
+    name: "ramp",
+    signature: "ramp(D, n)",
+    group: Group::Signal,
+    summary: "D = 0, 1, …, n − 1, on the current x axis",
+    rules: "D is replaced whole. With `setscale` it becomes a time base.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("ramp", move |d: Dynamic, n: Dynamic| -> RhaiResult<()> {
+            let d = args::frame("ramp", "the destination frame", &d)?;
+            let n = args::integer("ramp", "the length", &n)?;
+            s.ws.borrow_mut().ramp(d, n).map_err(frame_err)
+        });
+    },
+};
+
+pub(super) const FRLEN: Command = Command {
+    name: "frlen",
+    signature: "frlen(F) -> n",
+    group: Group::Signal,
+    summary: "the number of points frame F holds",
+    rules: "Whatever the point range (unlike `examine(F).n`, which counts within it).",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("frlen", move |f: Dynamic| -> RhaiResult<i64> {
+            let f = args::frame("frlen", "the frame", &f)?;
+            Ok(s.ws.borrow().frlen(f).map_err(frame_err)? as i64)
+        });
+    },
+};
+
+pub(super) const WRITENPY: Command = Command {
+    name: "writenpy",
+    signature: "writenpy(F, \"file.npy\")",
+    group: Group::Files,
+    summary: "write the whole frame F as a NumPy .npy file (float64, one dimension)",
+    rules: "`numpy.load(\"file.npy\")` gives the frame back. Relative names resolve in the \
+            output folder; the file is written whole or not at all.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "writenpy",
+            move |f: Dynamic, name: Dynamic| -> RhaiResult<()> {
+                let f = args::frame("writenpy", "the frame", &f)?;
+                let name = args::text("writenpy", "the file", &name)?;
+                let path = s
+                    .sandbox
+                    .borrow()
+                    .write_path("writenpy", &name)
+                    .or_else(fail)?;
+                s.ws.borrow().writenpy(f, &path).map_err(frame_err)
+            },
+        );
+    },
+};
+
+pub(super) const READNPY: Command = Command {
+    name: "readnpy",
+    signature: "readnpy(F, \"file.npy\") -> n",
+    group: Group::Files,
+    summary:
+        "read a one-dimensional NumPy .npy array (any float or integer dtype) into frame F, whole",
+    rules: "Formats 1.0 to 3.0, either byte order; a shape with one dimension above 1. F is \
+            replaced whole on the current x axis; NaN, infinities, and more values than the \
+            frame-memory limit are refused. Relative names resolve in the data folder.",
+    register: |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn(
+            "readnpy",
+            move |f: Dynamic, name: Dynamic| -> RhaiResult<i64> {
+                let f = args::frame("readnpy", "the frame", &f)?;
+                let name = args::text("readnpy", "the file", &name)?;
+                let path = s
+                    .sandbox
+                    .borrow()
+                    .read_path("readnpy", &name)
+                    .or_else(fail)?;
+                Ok(s.ws.borrow_mut().readnpy(f, &path).map_err(frame_err)? as i64)
+            },
+        );
+    },
+};
+
+pub(super) const FMT: Command = Command {
+    name: "fmt",
+    signature: "fmt(x, digits) -> string",
+    group: Group::Statistics,
+    summary: "x as text with `digits` digits after the decimal point, for print",
+    rules: "digits 0 to 17; `print(\"lag \" + fmt(d.lag_s, 3) + \" s\")`.",
+    register: |engine, _shared| {
+        engine.register_fn("fmt", |x: Dynamic, d: Dynamic| -> RhaiResult<String> {
+            let x = args::number("fmt", "the number", &x)?;
+            let d = args::integer("fmt", "the digits", &d)?;
+            if !(0..=17).contains(&d) {
+                return fail(format!("fmt: digits must lie in 0..=17, found {d}"));
+            }
+            Ok(format!("{x:.*}", d as usize))
+        });
+    },
+};
