@@ -135,6 +135,17 @@ fn every_signal_command_runs_from_a_script() {
     // Frame 5 is the causal 10 Hz filter of 4: it lags.
     let lag = float(&mut s, "finddelay(6, 5).lag_s");
     assert!(lag > 0.01 && lag < 0.1, "{lag}");
+    // A copy of frame 6 labelled 2.5 s later lags it by 2.5 s more.
+    let _ = s
+        .run_source(
+            "o.rhai",
+            "interp(6, 6, 35); setscale(35, 2.5, 0.01, \"s\");",
+        )
+        .unwrap();
+    let lag2 = float(&mut s, "finddelay(6, 35).lag_s");
+    assert!((lag2 - 2.5).abs() < 1e-6, "{lag2}");
+    let lag3 = float(&mut s, "finddelay(35, 5).lag_s");
+    assert!((lag3 - (lag - 2.5)).abs() < 1e-6, "{lag3} vs {lag}");
     let _ = s.run_source("x.rhai", "xcorr(4, 5, 34);").unwrap();
     assert_eq!(float(&mut s, "frlen(34)"), 7999.0);
     assert!((float(&mut s, "xstart(34)") + 39.99).abs() < 1e-9);
@@ -178,6 +189,19 @@ fn bad_input_gives_clear_errors_naming_the_command() {
             "noise(1, 1000, 1.0, 1); setscale(1, 0, 0.01, \"s\"); ramp(2, 10);",
         )
         .unwrap();
+    std::fs::write(
+        d.data.join("irr.csv"),
+        "# logger v2\nt,gx\n0.00,1\n0.01,2\n# a comment\n0.02,3\n0.05,4\n0.06,5\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.data.join("ok.csv"),
+        "# logger\nt,gx\n10.00,1\n10.01,2\n10.02,3\n",
+    )
+    .unwrap();
+    assert_eq!(float(&mut s, "readcsv(7, \"ok.csv\", \"gx\", \"t\")"), 3.0);
+    assert_eq!(float(&mut s, "xstart(7)"), 10.0);
+    assert!((float(&mut s, "xstep(7)") - 0.01).abs() < 1e-12);
     let mut wrong = Vec::new();
     for (script, want) in [
         (
@@ -234,6 +258,14 @@ fn bad_input_gives_clear_errors_naming_the_command() {
         ("readnpy(3, \"phi.mg2\");", "not a NumPy .npy file"),
         ("writenpy(1, \"/etc/x.npy\");", "writenpy"),
         ("fmt(1.0, 40);", "digits must lie in 0..=17"),
+        (
+            "readcsv(3, \"irr.csv\", \"gx\", \"t\");",
+            "not at a steady rate: data row 4 has t = 0.05",
+        ),
+        (
+            "readcsv(3, \"irr.csv\", \"gx\", \"time\");",
+            "no column named 'time'",
+        ),
     ] {
         let message = error(&mut s, script);
         if !message.contains(want) || message.contains("NaN") {

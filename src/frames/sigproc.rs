@@ -113,6 +113,70 @@ impl Workspace {
         Ok(())
     }
 
+    /// `readcsv F file column time`: one CSV column into frame F, whole,
+    /// with its x axis from the time column, which must be steady: each time
+    /// within 1 % of a step of `t0 + i·dt`, `dt` the mean step.
+    pub fn readcsv_timed(
+        &mut self,
+        frame: i64,
+        path: &Path,
+        column: &crate::io::csv::CsvColumn,
+        time: &crate::io::csv::CsvColumn,
+    ) -> FrameResult<usize> {
+        let command = "readcsv";
+        frame_number(command, frame)?;
+        let max = (self.max_values as u64).saturating_mul(crate::io::TEXT_BYTES_PER_VALUE);
+        let io = |source| FrameError::Io { command, source };
+        let values = crate::io::csv::read_column_capped(path, column, max).map_err(io)?;
+        let t = crate::io::csv::read_column_capped(path, time, max).map_err(io)?;
+        let n = t.len();
+        if n < 2 {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "'{}': the time column {time} needs at least 2 rows to give a rate",
+                    path.display()
+                ),
+            });
+        }
+        let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "'{}': the time column {time} does not increase (first {}, last {})",
+                    path.display(),
+                    t[0],
+                    t[n - 1]
+                ),
+            });
+        }
+        // Step by step against the first step (so the row named is the first
+        // that breaks the rhythm), then against the mean grid (drift).
+        let dt0 = t[1] - t[0];
+        let irregular = (1..n)
+            .find(|&i| ((t[i] - t[i - 1]) - dt0).abs() > 0.01 * dt0.abs())
+            .or_else(|| (0..n).find(|&i| (t[i] - (t[0] + i as f64 * dt)).abs() > 0.01 * dt));
+        if let Some(i) = irregular {
+            let expected = if i > 0 { t[i - 1] + dt0 } else { t[0] };
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "'{}': the time column {time} is not at a steady rate: data row {} has t = {}, \
+                     expected {} (step {dt0}); resample the log first",
+                    path.display(),
+                    i + 1,
+                    t[i],
+                    expected
+                ),
+            });
+        }
+        let axis = XAxis::uniform(t[0], dt, "s");
+        let count = values.len();
+        self.put(command, frame, values, axis)?;
+        Ok(count)
+    }
+
     /// `butter`/`filtfilt`: a Butterworth filter at the frame's own rate,
     /// causal (`zero_phase` false, as `sosfilt`) or forward-backward.
     pub fn butter(
@@ -361,9 +425,10 @@ impl Workspace {
         let dx = self.common_step(command, a, b)?;
         let d = dsp::correlate::finddelay(self.whole(command, a)?, self.whole(command, b)?)
             .map_err(|e| dsp_err(command, e))?;
-        // Frames may start at different x: the lag is between x values.
+        // Frames may start at different x: B(x) = A(x − lag), so the lag
+        // in x is the index lag plus how much later B's first point is.
         let offset = self.axis_of(command, b)?.x(1) - self.axis_of(command, a)?.x(1);
-        Ok((d.lag * dx - offset, d.r))
+        Ok((d.lag * dx + offset, d.r))
     }
 
     /// `xcorr(A, B, D)`: the full cross-correlation, x in lag units.

@@ -54,6 +54,7 @@ pub fn read_column_capped(
 pub fn parse_column(path: &Path, bytes: &[u8], column: &CsvColumn) -> Result<Vec<f64>, IoError> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
+        .comment(Some(b'#'))
         .from_reader(bytes);
     let header = reader
         .headers()

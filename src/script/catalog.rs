@@ -259,10 +259,14 @@ pub static COMMANDS: &[Command] = &[
         name: "readcsv",
         signature: "readcsv(F, \"file.csv\", column)",
         group: Group::Files,
-        summary: "read one CSV column (header name or 1-based number) into frame F",
-        rules: "The first row is the header. Empty cells, text, NaN and infinities are errors \
-                naming the line. Placed as by `readi2`; refused unread when longer than 64 bytes \
-                per value the frame-memory limit allows, as `read`.",
+        summary: "read one CSV column (header name or 1-based number) into frame F; readcsv(F, \"file.csv\", column, time_column) takes F's x axis from a time column",
+        rules: "The first row is the header; lines starting with `#` are comments. Empty cells, \
+                text, NaN and infinities are errors naming the line. Placed as by `readi2`; \
+                refused unread when longer than 64 bytes per value the frame-memory limit \
+                allows, as `read`. With a fourth argument (a time column, in seconds) the whole \
+                column is read into F, whatever the point range, and F's x axis starts at the \
+                first time with the mean step; the times must be steady (each within 1 % of a \
+                step of that grid), else the error names the first irregular data row.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -276,6 +280,23 @@ pub static COMMANDS: &[Command] = &[
                         s.ws.borrow_mut()
                             .readcsv(f, &path, &column)
                             .map_err(frame_err)?;
+                    Ok(n as i64)
+                },
+            );
+            let s = shared.clone();
+            engine.register_fn(
+                "readcsv",
+                move |f: Dynamic, name: Dynamic, column: Dynamic, time: Dynamic| -> RhaiResult<i64> {
+                    let f = args::frame("readcsv", "the frame", &f)?;
+                    let name = args::text("readcsv", "the file", &name)?;
+                    let column = csv_column(&column)?;
+                    let time = csv_column(&time)?;
+                    let path = s.sandbox.borrow().read_path("readcsv", &name).or_else(fail)?;
+                    let n = s
+                        .ws
+                        .borrow_mut()
+                        .readcsv_timed(f, &path, &column, &time)
+                        .map_err(frame_err)?;
                     Ok(n as i64)
                 },
             );
