@@ -91,5 +91,26 @@ fn imu_complementary_filter_matches_accs_pitch() {
     assert!(get("r") > 0.99);
     assert!((get("imu_rate_hz") - 100.0).abs() < 1e-6);
     assert!(out.join("imu_pitch.csv").exists());
+
+    // The worked example of docs/commands.md ("Signal processing") runs in
+    // the same session (accs has left its frame 9).
+    let docs =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands.md")).unwrap();
+    let section = &docs[docs.find("## Signal processing").unwrap()..];
+    let start = section.find("```rhai\n").unwrap() + 8;
+    let example = &section[start..start + section[start..].find("```").unwrap()];
+    assert!(example.contains("finddelay(6, 9)"), "{example}");
+    session
+        .run_source("docs-example.rhai", example)
+        .unwrap_or_else(|e| panic!("{}", e.rendered));
+    assert!(out.join("adev.png").exists());
+    let lag = session
+        .run_source("lag.rhai", "finddelay(6, 9).lag_s")
+        .unwrap()
+        .as_float()
+        .unwrap();
+    // The rig's rate record lags the IMU's by the clock offset less frame
+    // 9's own lags (as above, with the sign the other way round).
+    assert!((lag + want).abs() < 0.05, "{lag} vs {}", -want);
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -214,21 +214,55 @@ fn zpk_to_sos(zeros: &[C64], poles: &[C64], gain: f64) -> Vec<Section> {
 /// Filters `signal` through the cascade, each section in direct form II
 /// transposed from the given states (`zi[s]` for section `s`, zero when
 /// `None`), as `scipy.signal.sosfilt`.
+///
+/// Sections are run up to three at a time in one sweep over the samples,
+/// their states in registers: each section's recursion is a chain of
+/// dependent operations, and sweeping several at once lets them overlap.
 pub fn sosfilt(sos: &[Section], signal: &[f64], zi: Option<&[[f64; 2]]>) -> Vec<f64> {
     let mut out = signal.to_vec();
-    for (s, sec) in sos.iter().enumerate() {
-        let [b0, b1, b2] = sec.b;
-        let [_, a1, a2] = sec.a;
-        let [mut z1, mut z2] = zi.map_or([0.0, 0.0], |z| z[s]);
-        for v in out.iter_mut() {
-            let x = *v;
-            let y = b0 * x + z1;
-            z1 = b1 * x - a1 * y + z2;
-            z2 = b2 * x - a2 * y;
-            *v = y;
-        }
-    }
+    sosfilt_in_place(sos, &mut out, zi);
     out
+}
+
+/// [`sosfilt`] over `out` in place.
+pub fn sosfilt_in_place(sos: &[Section], out: &mut [f64], zi: Option<&[[f64; 2]]>) {
+    let mut start = 0;
+    while start < sos.len() {
+        let take = (sos.len() - start).min(3);
+        let secs = &sos[start..start + take];
+        let z = |s: usize| zi.map_or([0.0, 0.0], |z| z[start + s]);
+        match take {
+            3 => sweep::<3>(secs, [z(0), z(1), z(2)], out),
+            2 => sweep::<2>(secs, [z(0), z(1)], out),
+            _ => sweep::<1>(secs, [z(0)], out),
+        }
+        start += take;
+    }
+}
+
+/// One sweep of `S` sections in cascade over `data`, in place.
+#[inline(always)]
+fn sweep<const S: usize>(secs: &[Section], zi: [[f64; 2]; S], data: &mut [f64]) {
+    let mut b = [[0.0; 3]; S];
+    let mut a = [[0.0; 2]; S];
+    let mut z1 = [0.0; S];
+    let mut z2 = [0.0; S];
+    for k in 0..S {
+        b[k] = secs[k].b;
+        a[k] = [secs[k].a[1], secs[k].a[2]];
+        z1[k] = zi[k][0];
+        z2[k] = zi[k][1];
+    }
+    for v in data.iter_mut() {
+        let mut x = *v;
+        for k in 0..S {
+            let y = b[k][0] * x + z1[k];
+            z1[k] = b[k][1] * x - a[k][0] * y + z2[k];
+            z2[k] = b[k][2] * x - a[k][1] * y;
+            x = y;
+        }
+        *v = x;
+    }
 }
 
 /// The section states in steady state for a unit step, as
@@ -277,14 +311,18 @@ pub fn sosfiltfilt(sos: &[Section], signal: &[f64]) -> Result<Vec<f64>, DspError
             signal.len()
         )));
     }
-    let ext = odd_extend(signal, pad);
+    let mut y = odd_extend(signal, pad);
     let zi = sosfilt_zi(sos);
     let start = |x0: f64| -> Vec<[f64; 2]> { zi.iter().map(|z| [z[0] * x0, z[1] * x0]).collect() };
-    let mut y = sosfilt(sos, &ext, Some(&start(ext[0])));
+    let z = start(y[0]);
+    sosfilt_in_place(sos, &mut y, Some(&z));
     y.reverse();
-    let mut y = sosfilt(sos, &y, Some(&start(y[0])));
+    let z = start(y[0]);
+    sosfilt_in_place(sos, &mut y, Some(&z));
     y.reverse();
-    Ok(y[pad..pad + signal.len()].to_vec())
+    y.truncate(pad + signal.len());
+    y.drain(..pad);
+    Ok(y)
 }
 
 /// Direct-form filter `a[0] y[n] = Σ b[k] x[n−k] − Σ a[k] y[n−k]` from rest,

@@ -706,6 +706,9 @@ pub fn markdown() -> String {
         if group != Some(c.group) {
             group = Some(c.group);
             out.push_str(&format!("## {}\n\n", c.group.title()));
+            if c.group == Group::Signal {
+                out.push_str(sp::INTRO);
+            }
         }
         out.push_str(&format!(
             "### `{}`\n\n{}.\n\n{}\n\n",

@@ -7,6 +7,57 @@ use super::catalog::{frame_err, Command, Group};
 use crate::dsp::filter::Band;
 use rhai::{Array, Dynamic, Map};
 
+/// The introduction of the "Signal processing" section of
+/// `docs/commands.md`: the rules these commands share and a worked example.
+pub(super) const INTRO: &str = r#"These commands work on **whole frames** and each frame's **own x axis**,
+so frames of other rates and lengths live side by side (a 100 Hz IMU
+channel, the rig's 3 Hz frames, a spectrum in Hz):
+
+- They ignore the point range: every point a source holds is read, and the
+  destination is replaced whole, with an x axis of its own: the source's for
+  filters, detrend and moving windows; Hz from 0 for `welch`, `tfestimate`,
+  `coherence` and `powspec`; the new rate for `resample` and `decimate`;
+  the x values of T for `interp`; lags for `xcorr`; the current axis for
+  `noise`, `ramp`, `frame` and `readnpy`. Use `point` and `move`, or
+  `interp` onto a `ramp` given `setscale`, to cut a piece first.
+- The sampling interval is the frame's x step (`xstep(F)`), from `setto`
+  (which still labels every frame, as in MAGIC), `setscale`, a reader's time
+  column (`readcsv(F, "f.csv", "gx", "t")`) or the command that made F.
+- Two sources must share one step; the point-by-point commands of the other
+  sections (`add`, `sub`, `mult`, `div`, `atan2fr`) also refuse frames of
+  different steps, naming both. New frames made by those commands take the
+  x axis of their first source.
+- The point-by-point commands still work over the point range, so on a
+  frame of n points set `point(1, n)` (`frlen(F)` gives n) first. Plots
+  draw a frame with an axis of its own whole, in its unit ("Frequency (Hz)"
+  for spectra); frames on the global labelling over the range, as before.
+- Every result is checked finite before anything is stored; bad arguments
+  are errors naming the command and frame.
+
+A worked example: a 100 Hz gyro log, its noise and its response.
+
+```rhai
+let n = readcsv(1, "imu.csv", "gy", "t");   // x axis from the t column
+print("rate " + fmt(1.0 / xstep(1), 1) + " Hz, " + n + " points");
+filtfilt(1, 2, 4, 5.0, "low");              // zero-phase 5 Hz low-pass
+let w = welch(1, 3, 1024);                   // PSD, x in Hz
+print("peak at " + fmt(w.peak_hz, 2) + " Hz");
+allan(1, 4, 5);                              // Allan deviation and its tau
+let fig = figure("Gyro Allan deviation");
+series_xy(fig, 5, 4, "line", "ADEV");
+logx(fig); logy(fig);
+save(fig, "adev.png");
+resample(2, 6, 3.0);                         // onto the rig's 3 Hz
+let d = finddelay(6, 9);                     // against accs frame 9 (deg/s)
+print("the rig lags the gyro by " + fmt(d.lag_s, 3) + " s");
+```
+
+`examples/imu_complementary.rhai` is a complete analysis: a complementary
+filter from `butter` and `integx`, aligned with `finddelay`, against `accs`
+frame 6.
+
+"#;
+
 const WHOLE: &str = "Works on whole frames, whatever the point range: every point the \
 source holds is read, and the destination is replaced whole.";
 

@@ -1,0 +1,162 @@
+//! Signal-processing benchmarks (issue 13) on 1 M points at 100 Hz, through
+//! the frame engine (what a script's command costs, less Rhai's dispatch),
+//! beside SciPy's figure for the same call measured in the same run when
+//! `python3` with SciPy is installed (`pip install scipy numpy`; the bench
+//! only, never the tests).
+//!
+//!     cargo bench --bench sigproc
+
+use magic::dsp::filter::Band;
+use magic::frames::{Workspace, XAxis};
+use std::hint::black_box;
+use std::process::Command;
+use std::time::Instant;
+
+const N: usize = 1_000_000;
+const FS: f64 = 100.0;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median wall time (ms) of `runs` calls after one warm-up.
+fn time(runs: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    median(
+        (0..runs)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+    )
+}
+
+const SCIPY: &str = r#"
+import time, numpy as np, scipy, scipy.signal as sg
+def med(f, runs):
+    f(); ts = []
+    for _ in range(runs):
+        t = time.perf_counter(); f(); ts.append((time.perf_counter() - t) * 1e3)
+    return sorted(ts)[len(ts) // 2]
+n, fs = 1_000_000, 100.0
+x = np.random.default_rng(1).standard_normal(n) + np.sin(2 * np.pi * 1.3 * np.arange(n) / fs)
+sos = sg.butter(6, 5.0, 'low', fs=fs, output='sos')
+def allan(y, tau0):
+    th = np.concatenate(([0.0], np.cumsum((y - y.mean()) * tau0)))
+    m, out = 1, []
+    while m <= len(y) // 10:
+        d = th[2*m:] - 2 * th[m:-m] + th[:-2*m]
+        out.append(np.sqrt(np.mean(d * d) / (2 * (m * tau0) ** 2))); m *= 2
+    return out
+print("butter", med(lambda: sg.sosfilt(sos, x), 15))
+print("filtfilt", med(lambda: sg.sosfiltfilt(sos, x), 15))
+print("welch", med(lambda: sg.welch(x, fs=fs, nperseg=4096), 15))
+print("allan", med(lambda: allan(x, 1 / fs), 15))
+print("resample", med(lambda: sg.resample_poly(x, 3, 100), 15))
+print("version", scipy.__version__)
+"#;
+
+fn scipy() -> Option<Vec<(String, String)>> {
+    let out = Command::new("python3").arg("-c").arg(SCIPY).output().ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    Some(
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| l.split_once(' '))
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
+    )
+}
+
+fn main() {
+    // 1 M points of noise plus a sine, at 100 Hz (ChaCha8 normal deviates).
+    let mut ws = Workspace::new();
+    ws.noise(1, N as i64, 1.0, 1).unwrap();
+    let values: Vec<f64> = ws
+        .whole("bench", 1)
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + (2.0 * std::f64::consts::PI * 1.3 * i as f64 / FS).sin())
+        .collect();
+    ws.put("bench", 1, values, XAxis::uniform(0.0, 1.0 / FS, "s"))
+        .unwrap();
+
+    let runs = 15;
+    let rows: Vec<(&str, &str, f64, f64)> = vec![
+        (
+            "butter",
+            "butter(1, 2, 6, 5.0, \"low\")",
+            15.0,
+            time(runs, || {
+                ws.butter("butter", 1, 2, 6, Band::Low(5.0), false).unwrap();
+            }),
+        ),
+        (
+            "filtfilt",
+            "filtfilt(1, 2, 6, 5.0, \"low\")",
+            30.0,
+            time(runs, || {
+                ws.butter("filtfilt", 1, 2, 6, Band::Low(5.0), true)
+                    .unwrap();
+            }),
+        ),
+        (
+            "welch",
+            "welch(1, 3, 4096)",
+            20.0,
+            time(runs, || {
+                black_box(ws.welch(1, 3, 4096).unwrap());
+            }),
+        ),
+        (
+            "allan",
+            "allan(1, 4, 5)",
+            50.0,
+            time(runs, || {
+                black_box(ws.allan(1, 4, 5).unwrap());
+            }),
+        ),
+        (
+            "resample",
+            "resample(1, 6, 3.0)",
+            20.0,
+            time(runs, || {
+                ws.resample(1, 6, 3.0).unwrap();
+            }),
+        ),
+    ];
+    let py = scipy();
+    println!("1 M points at 100 Hz, median of {runs} runs (ms)\n");
+    println!(
+        "| command | magic (ms) | goal (ms) | SciPy (ms) | SciPy call |\n|---|---:|---:|---:|---|"
+    );
+    let calls = [
+        ("butter", "sosfilt(butter(6, 5, fs=100, output='sos'), x)"),
+        ("filtfilt", "sosfiltfilt(sos, x)"),
+        ("welch", "welch(x, fs=100, nperseg=4096)"),
+        ("allan", "NumPy, same algorithm (cumsum, octave m)"),
+        ("resample", "resample_poly(x, 3, 100)"),
+    ];
+    for (key, call, goal, ms) in &rows {
+        let theirs = py
+            .as_ref()
+            .and_then(|p| p.iter().find(|(k, _)| k == key))
+            .map(|(_, v)| format!("{:.1}", v.parse::<f64>().unwrap_or(f64::NAN)))
+            .unwrap_or_else(|| "n/a".into());
+        let scipy_call = calls.iter().find(|(k, _)| k == key).unwrap().1;
+        println!("| `{call}` | {ms:.1} | ≤ {goal} | {theirs} | `{scipy_call}` |");
+    }
+    match py
+        .as_ref()
+        .and_then(|p| p.iter().find(|(k, _)| k == "version"))
+    {
+        Some((_, v)) => println!("\nSciPy {v}, same machine, same run."),
+        None => println!("\nSciPy not available (pip install scipy numpy) — its column is n/a."),
+    }
+}
