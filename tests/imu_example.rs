@@ -100,7 +100,7 @@ fn imu_complementary_filter_matches_accs_pitch() {
     let start = section.find("```rhai\n").unwrap() + 8;
     let example = &section[start..start + section[start..].find("```").unwrap()];
     assert!(example.contains("finddelay(6, 9)"), "{example}");
-    session
+    let _ = session
         .run_source("docs-example.rhai", example)
         .unwrap_or_else(|e| panic!("{}", e.rendered));
     assert!(out.join("adev.png").exists());

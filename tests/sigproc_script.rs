@@ -177,6 +177,10 @@ fn every_signal_command_runs_from_a_script() {
     )
     .unwrap();
     assert_eq!(float(&mut s, "frlen(61)"), 65.0);
+    // Before any setto, readi2 labels a trial channel at 3 Hz, p/3 s.
+    let _ = s.run_source("r2.rhai", "readi2(63, \"phi.mg2\");").unwrap();
+    assert!((float(&mut s, "xstep(63)") - 1.0 / 3.0).abs() < 1e-15);
+    assert!((float(&mut s, "xstart(63)") - 1.0 / 3.0).abs() < 1e-15);
 }
 
 #[test]

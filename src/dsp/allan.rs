@@ -44,12 +44,11 @@ pub fn allan(y: &[f64], tau0: f64) -> Result<Allan, DspError> {
     while m <= n / 10 {
         let t = m as f64 * tau0;
         let count = n + 1 - 2 * m;
-        let sum: f64 = (0..count)
-            .map(|k| {
-                let d = theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k];
-                d * d
-            })
-            .sum();
+        let sum = second_difference_sum(
+            &theta[..count],
+            &theta[m..m + count],
+            &theta[2 * m..2 * m + count],
+        );
         tau.push(t);
         adev.push((sum / (2.0 * t * t * count as f64)).sqrt());
         m *= 2;
@@ -57,9 +56,47 @@ pub fn allan(y: &[f64], tau0: f64) -> Result<Allan, DspError> {
     Ok(Allan { tau, adev })
 }
 
+/// Σ (c[k] − 2 b[k] + a[k])² with four running sums (so it vectorises).
+fn second_difference_sum(a: &[f64], b: &[f64], c: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let chunks = a.len() / 4;
+    for i in 0..chunks {
+        let k = 4 * i;
+        for (l, slot) in acc.iter_mut().enumerate() {
+            let d = c[k + l] - 2.0 * b[k + l] + a[k + l];
+            *slot += d * d;
+        }
+    }
+    let tail: f64 = (4 * chunks..a.len())
+        .map(|k| {
+            let d = c[k] - 2.0 * b[k] + a[k];
+            d * d
+        })
+        .sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn matches_the_definition_by_averages() {
+        // σ²(m) = Σ_k (ȳ_{k+m} − ȳ_k)² / (2 (N − 2m + 1)), ȳ_k the mean of
+        // y[k..k+m]: computed directly, with no integration.
+        let y: Vec<f64> = (0..257)
+            .map(|i| ((i * 7919) % 113) as f64 * 0.01 + 3.0)
+            .collect();
+        let a = allan(&y, 0.5).unwrap();
+        for (t, d) in a.tau.iter().zip(&a.adev) {
+            let m = (t / 0.5).round() as usize;
+            let mean = |k: usize| y[k..k + m].iter().sum::<f64>() / m as f64;
+            let count = y.len() + 1 - 2 * m;
+            let s: f64 = (0..count).map(|k| (mean(k + m) - mean(k)).powi(2)).sum();
+            let want = (s / (2.0 * count as f64)).sqrt();
+            assert!((d - want).abs() < 1e-12 * want, "m {m}: {d} vs {want}");
+        }
+    }
 
     #[test]
     fn alternating_signal_has_a_known_deviation() {

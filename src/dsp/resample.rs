@@ -107,34 +107,62 @@ pub fn rational(ratio: f64) -> Option<(u64, u64)> {
 
 /// Upsamples by `up`, filters with `h` (centred, `h.len()` odd), keeps
 /// every `down`-th point: `scipy.signal.resample_poly(x, up, down,
-/// window=h)` once `h` is scaled by `up`.
+/// window=h)` once `h` is scaled by `up`. Only the kept outputs are
+/// computed, `y[j] = Σ_n x[n] h[j·down − pad − n·up]`, each as a contiguous
+/// dot product with one phase of `h` (stored reversed).
 fn polyphase(x: &[f64], up: usize, down: usize, h: &[f64]) -> Vec<f64> {
     let n_in = x.len();
     let n_out = (n_in * up).div_ceil(down);
     let half_len = (h.len() - 1) / 2;
     let n_pre_pad = down - half_len % down;
     let n_pre_remove = (half_len + n_pre_pad) / down;
-    let len = h.len();
+    // Phase r holds h[r], h[r + up], h[r + 2 up], …, reversed.
+    let phases: Vec<Vec<f64>> = (0..up)
+        .map(|r| {
+            let mut taps: Vec<f64> = h.iter().skip(r).step_by(up).copied().collect();
+            taps.reverse();
+            taps
+        })
+        .collect();
     (0..n_out)
         .map(|i| {
-            let j = n_pre_remove + i;
-            // y[j] = Σ_n x[n] h[j·down − n_pre_pad − n·up]
-            let t = j * down - n_pre_pad;
-            let n_hi = (t / up).min(n_in - 1);
-            let n_lo = if t + 1 > len {
-                (t + 1 - len).div_ceil(up)
-            } else {
-                0
-            };
-            let mut acc = 0.0;
-            let mut n = n_lo;
-            while n <= n_hi {
-                acc += x[n] * h[t - n * up];
-                n += 1;
+            let t = (n_pre_remove + i) * down - n_pre_pad;
+            let (q, r) = (t / up, t % up);
+            let taps = &phases[r];
+            let k = taps.len();
+            if k == 0 {
+                return 0.0;
             }
-            acc
+            // Terms i with x[q − i]·taps[k − 1 − i], 0 ≤ i < k, 0 ≤ q − i < n_in.
+            let i_min = q.saturating_sub(n_in - 1);
+            let i_max = (k - 1).min(q);
+            if i_min > i_max {
+                return 0.0;
+            }
+            dot(
+                &x[q - i_max..=q - i_min],
+                &taps[k - 1 - i_max..=k - 1 - i_min],
+            )
         })
         .collect()
+}
+
+/// Σ a[i]·b[i] with four running sums (so the loop vectorises).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Resamples by `up / down` with a Kaiser (β = 5) anti-alias FIR of

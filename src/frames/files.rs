@@ -115,6 +115,15 @@ impl Workspace {
         let mut data = vec![0.0; self.range.first - 1];
         data.extend_from_slice(&values[..n]);
         self.set_frame(command, frame, data)?;
+        // A trial's channels and number files are sampled at 3 Hz: before
+        // any `setto`, `readi2` and `read` give the frame the memo's own
+        // labelling, point p at p/3 s (what the sensor macros' setto gives).
+        if self.x_axis == super::XAxis::POINTS && command != "readcsv" {
+            let dt = 1.0 / super::TRIAL_SAMPLE_HZ;
+            if let Some(f) = self.frames[frame as usize].as_mut() {
+                f.x_axis = super::XAxis::uniform(dt, dt, "s");
+            }
+        }
         Ok(n)
     }
 }

@@ -28,6 +28,10 @@ use crate::io::IoError;
 /// Highest frame number (MAGIC's macros use 1 to 64).
 pub const MAX_FRAMES: usize = 256;
 
+/// The rate of a trial's recordings (the memo's data system samples at
+/// 3 Hz): `readi2` and `read` label their frames with it before any `setto`.
+pub const TRIAL_SAMPLE_HZ: f64 = 3.0;
+
 /// Largest point number a range may reach: a guard against runaway memory.
 pub const MAX_POINTS: usize = 1 << 24;
 

@@ -218,7 +218,8 @@ pub static COMMANDS: &[Command] = &[
                 `examine(F).n` counts them. A file whose length is odd, or that is empty, is an \
                 error, and so is one holding more values than the frame-memory limit \
                 (`--max-frame-values`), refused from its length before it is read. Relative \
-                names resolve in the data folder.",
+                names resolve in the data folder. Before any `setto` the frame's x axis is the \
+                trial's 3 Hz, point p at p/3 s (after one, `setto`'s labelling).",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -239,8 +240,9 @@ pub static COMMANDS: &[Command] = &[
         group: Group::Files,
         summary: "read ASCII numbers (acoeff, bcoeff, limfr, freq) into frame F",
         rules: "Numbers separated by spaces, commas or newlines; text, NaN and infinities are \
-                errors naming the line. Placed as by `readi2`. A file longer than 64 bytes per \
-                value the frame-memory limit allows is refused before it is read.",
+                errors naming the line. Placed as by `readi2`, with its x axis. A file longer \
+                than 64 bytes per value the frame-memory limit allows is refused before it is \
+                read.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
