@@ -168,6 +168,17 @@ fn every_signal_command_runs_from_a_script() {
     std::fs::copy(d.out.join("f.npy"), d.data.join("g.npy")).unwrap();
     assert_eq!(float(&mut s, "readnpy(51, \"g.npy\")"), 3.0);
     assert_eq!(float(&mut s, "{ point(1, 3); frar(51)[1] }"), -2.0);
+    // A spectrum is written whole with its x in Hz.
+    let _ = s
+        .run_source("csv.rhai", "writecsv(\"psd.csv\", [13]);")
+        .unwrap();
+    let text = std::fs::read_to_string(d.out.join("psd.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("point,x_Hz,f13"));
+    assert!(lines.next().unwrap().starts_with("1,0,"));
+    assert_eq!(text.lines().count(), 514);
+    let err = error(&mut s, "writecsv(\"bad.csv\", [13, 30]);");
+    assert!(err.contains("must share length and step"), "{err}");
     let v = s.run_source("p.rhai", "fmt(2.0 / 3.0, 3)").unwrap();
     assert_eq!(v.into_string().unwrap(), "0.667");
     // A real trial channel works too, once labelled at 3 Hz.

@@ -40,7 +40,7 @@ pub struct ReplArgs {
 
 const META_HELP: &str = concat!(
     "  :help [COMMAND]   list the commands, or one command's rules\n",
-    "  :frames           every written frame: points, min, max, mean, last command\n",
+    "  :frames           every written frame: points, min, max, mean, last command, x axis\n",
     "  :vars             the variables and their values\n",
     "  :plot N [M ...]   plot frames (first as triangles) to a PNG in --out\n",
     "  :run FILE         run a script file in this session\n",
@@ -232,7 +232,7 @@ impl Repl {
             return;
         }
         println!(
-            "{:>5} {:>7} {:>12} {:>12} {:>12}  last written by",
+            "{:>5} {:>7} {:>12} {:>12} {:>12}  last written by  x axis",
             "frame", "points", "min", "max", "mean"
         );
         for n in written {
@@ -241,13 +241,20 @@ impl Repl {
             let min = v.iter().copied().fold(f64::INFINITY, f64::min);
             let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+            let unit = if f.x_axis.unit.is_empty() {
+                "points"
+            } else {
+                f.x_axis.unit
+            };
             println!(
-                "{n:>5} {:>7} {:>12.6} {:>12.6} {:>12.6}  {}",
+                "{n:>5} {:>7} {:>12.6} {:>12.6} {:>12.6}  {}  from {} step {} {unit}",
                 v.len(),
                 min,
                 max,
                 mean,
-                f.written_by
+                f.written_by,
+                f.x_axis.x(1),
+                f.x_axis.step()
             );
         }
     }

@@ -87,6 +87,13 @@ impl Workspace {
                 message: "no frames given".into(),
             });
         }
+        // Frames with an x axis of their own (a spectrum, a resampled or
+        // timed frame) are written whole; frames on the global labelling
+        // over the range, as MAGIC does.
+        let first = self.axis_of(command, frames[0])?;
+        if first != self.x_axis {
+            return self.whole_table(command, frames, first);
+        }
         let mut columns = Vec::with_capacity(frames.len());
         for &f in frames {
             columns.push(self.values(command, f)?);
@@ -98,6 +105,50 @@ impl Workspace {
             .enumerate()
             .map(|(i, p)| {
                 let mut row = vec![p as f64, x_axis.x(p)];
+                row.extend(columns.iter().map(|c| c[i]));
+                row
+            })
+            .collect();
+        Ok(io::csv::Table { header, rows })
+    }
+
+    /// Whole frames of one length and step as a table; the x column is
+    /// named `x_<unit>` for a unit other than seconds.
+    fn whole_table(
+        &self,
+        command: &'static str,
+        frames: &[i64],
+        axis: super::XAxis,
+    ) -> FrameResult<io::csv::Table> {
+        let len = self.whole(command, frames[0])?.len();
+        let mut columns = Vec::with_capacity(frames.len());
+        for &f in frames {
+            let values = self.whole(command, f)?;
+            let step = self.axis_of(command, f)?.step();
+            if values.len() != len || !super::sigproc::same_step(step, axis.step()) {
+                return Err(FrameError::Invalid {
+                    command,
+                    message: format!(
+                        "frame {f} ({} points, x step {step}) does not match frame {} ({len} \
+                         points, x step {}): frames with axes of their own are written whole, \
+                         so they must share length and step",
+                        values.len(),
+                        frames[0],
+                        axis.step()
+                    ),
+                });
+            }
+            columns.push(values);
+        }
+        let x_name = match axis.unit {
+            "" | "s" => "x".to_string(),
+            unit => format!("x_{unit}"),
+        };
+        let mut header = vec!["point".to_string(), x_name];
+        header.extend(frames.iter().map(|f| format!("f{f}")));
+        let rows = (0..len)
+            .map(|i| {
+                let mut row = vec![(i + 1) as f64, axis.x(i + 1)];
                 row.extend(columns.iter().map(|c| c[i]));
                 row
             })

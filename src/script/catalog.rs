@@ -331,7 +331,10 @@ pub static COMMANDS: &[Command] = &[
         group: Group::Files,
         summary: "write frames over the range as CSV with columns point, x, fN…",
         rules: "A header row `point,x,f<N>…`; x is the first frame's x labelling. Numbers are \
-                written so that reading them back gives the same values.",
+                written so that reading them back gives the same values. When the first frame \
+                has an x axis of its own (not the global `setto` labelling: a spectrum, a timed \
+                or resampled frame), the frames are written whole, must share its length and \
+                step, and the x column is `x_<unit>` for a unit other than seconds (`x_Hz`).",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
