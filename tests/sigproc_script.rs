@@ -168,6 +168,31 @@ fn every_signal_command_runs_from_a_script() {
     std::fs::copy(d.out.join("f.npy"), d.data.join("g.npy")).unwrap();
     assert_eq!(float(&mut s, "readnpy(51, \"g.npy\")"), 3.0);
     assert_eq!(float(&mut s, "{ point(1, 3); frar(51)[1] }"), -2.0);
+    // noise is reproducible from its seed and differs between seeds.
+    let _ = s
+        .run_source(
+            "n.rhai",
+            "noise(52, 100, 2.0, 9); noise(53, 100, 2.0, 9); noise(54, 100, 2.0, 10);",
+        )
+        .unwrap();
+    {
+        let ws = s.workspace();
+        let (a, b, c) = (
+            ws.frame(52).unwrap(),
+            ws.frame(53).unwrap(),
+            ws.frame(54).unwrap(),
+        );
+        assert_eq!(a.values, b.values);
+        assert_ne!(a.values, c.values);
+    }
+    // frame() and frar() are inverses over a range covering the frame.
+    assert_eq!(
+        float(
+            &mut s,
+            "{ frame(55, [4.0, 5.5, -1]); point(1, 3); frar(55)[2] }"
+        ),
+        -1.0
+    );
     // A spectrum is written whole with its x in Hz.
     let _ = s
         .run_source("csv.rhai", "writecsv(\"psd.csv\", [13]);")

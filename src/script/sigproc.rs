@@ -27,10 +27,16 @@ channel, the rig's 3 Hz frames, a spectrum in Hz):
   sections (`add`, `sub`, `mult`, `div`, `atan2fr`) also refuse frames of
   different steps, naming both. New frames made by those commands take the
   x axis of their first source.
+- `readi2` and `read` label their frames at the trial's 3 Hz (point p at
+  p/3 s, the memo's own labelling) until a `setto`; the memo's macros then
+  relabel every frame as before.
 - The point-by-point commands still work over the point range, so on a
-  frame of n points set `point(1, n)` (`frlen(F)` gives n) first. Plots
-  draw a frame with an axis of its own whole, in its unit ("Frequency (Hz)"
-  for spectra); frames on the global labelling over the range, as before.
+  frame of n points set `point(1, n)` (`frlen(F)` gives n) first. Plots,
+  `writecsv` and `--dump` take a frame with an axis of its own (one that
+  differs from the global `setto` labelling) whole, in its unit
+  ("Frequency (Hz)" on a plot, an `x_Hz` column in CSV); frames on the
+  global labelling over the range, as before. The REPL's `:frames` shows
+  every frame's axis.
 - Every result is checked finite before anything is stored; bad arguments
   are errors naming the command and frame.
 
