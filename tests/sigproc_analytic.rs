@@ -221,6 +221,11 @@ fn finddelay_recovers_a_fractional_lag() {
         let a: Vec<f64> = (0..4000).map(|i| sig.at(i as f64)).collect();
         let b: Vec<f64> = (0..4000).map(|i| sig.at(i as f64 - lag)).collect();
         let d = correlate::finddelay(&a, &b).unwrap();
+        eprintln!(
+            "finddelay: lag {lag}, found {}, error {:.2e} samples",
+            d.lag,
+            d.lag - lag
+        );
         assert!((d.lag - lag).abs() <= 0.01, "lag {lag}: found {}", d.lag);
         assert!(d.r > 0.95, "{d:?}");
     }
