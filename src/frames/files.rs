@@ -108,27 +108,60 @@ impl Workspace {
                 ),
             });
         }
-        let mut columns = Vec::with_capacity(frames.len());
-        for &f in frames {
-            columns.push(self.values(command, f)?);
-        }
-        let x_axis = self.frame(frames[0] as usize).expect("checked").x_axis;
+        // Frames with an x axis of their own (a spectrum, a resampled or
+        // timed frame) are written whole; frames on the global labelling
+        // over the range, as MAGIC does.
+        let first_axis = self.axis_of(command, frames[0])?;
+        let whole = first_axis != self.x_axis;
+        let mut columns: Vec<&[f64]> = Vec::with_capacity(frames.len());
+        let (x_name, x_axis, first_point, rows) = if whole {
+            let len = self.whole(command, frames[0])?.len();
+            for &f in frames {
+                let values = self.whole(command, f)?;
+                let step = self.axis_of(command, f)?.step();
+                if values.len() != len || !super::sigproc::same_step(step, first_axis.step()) {
+                    return Err(FrameError::Invalid {
+                        command,
+                        message: format!(
+                            "frame {f} ({} points, x step {step}) does not match frame {} ({len} \
+                             points, x step {}): frames with axes of their own are written whole, \
+                             so they must share length and step",
+                            values.len(),
+                            frames[0],
+                            first_axis.step()
+                        ),
+                    });
+                }
+                columns.push(values);
+            }
+            let x_name = match first_axis.unit {
+                "" | "s" => "x".to_string(),
+                unit => format!("x_{unit}"),
+            };
+            (x_name, first_axis, 1, len)
+        } else {
+            for &f in frames {
+                columns.push(self.values(command, f)?);
+            }
+            let x_axis = self.frame(frames[0] as usize).expect("checked").x_axis;
+            ("x".to_string(), x_axis, self.range.first, self.range.len())
+        };
         let budget = self.budget;
-        let range = self.range;
         let mut timed_out = None;
         let result = sink(&mut |w: &mut dyn std::io::Write| {
-            let header: Vec<String> = ["point".to_string(), "x".to_string()]
+            let header: Vec<String> = ["point".to_string(), x_name.clone()]
                 .into_iter()
                 .chain(frames.iter().map(|f| format!("f{f}")))
                 .collect();
             writeln!(w, "{}", header.join(","))?;
-            for (i, p) in (range.first..=range.last).enumerate() {
+            for i in 0..rows {
                 if i % 4096 == 4095 {
                     if let Err(e) = budget.check_time() {
                         timed_out = Some(e);
                         return Err(std::io::Error::other("timed out"));
                     }
                 }
+                let p = first_point + i;
                 write!(w, "{p},{}", x_axis.x(p))?;
                 for c in &columns {
                     write!(w, ",{}", c[i])?;
@@ -157,6 +190,15 @@ impl Workspace {
         let mut data = vec![0.0; self.range.first - 1];
         data.extend_from_slice(&values[..n]);
         self.set_frame(command, frame, data)?;
+        // A trial's channels and number files are sampled at 3 Hz: before
+        // any `setto`, `readi2` and `read` give the frame the memo's own
+        // labelling, point p at p/3 s (what the sensor macros' setto gives).
+        if self.x_axis == super::XAxis::POINTS && command != "readcsv" {
+            let dt = 1.0 / super::TRIAL_SAMPLE_HZ;
+            if let Some(f) = self.frames[frame as usize].as_mut() {
+                f.x_axis = super::XAxis::uniform(dt, dt, "s");
+            }
+        }
         Ok(n)
     }
 }

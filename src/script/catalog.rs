@@ -4,6 +4,7 @@
 //! they cannot drift apart (a test checks each entry is callable).
 
 use super::args::{self, fail, RhaiResult};
+use super::sigproc as sp;
 use super::Shared;
 use crate::frames::FrameError;
 use crate::io::csv::CsvColumn;
@@ -19,6 +20,7 @@ pub enum Group {
     Trigonometry,
     Calculus,
     Statistics,
+    Signal,
     Rig,
     Figures,
 }
@@ -32,6 +34,7 @@ impl Group {
             Group::Trigonometry => "Trigonometry",
             Group::Calculus => "Calculus and delay",
             Group::Statistics => "Statistics",
+            Group::Signal => "Signal processing",
             Group::Rig => "Rig",
             Group::Figures => "Figures and spectra",
         }
@@ -49,7 +52,7 @@ pub struct Command {
     pub register: fn(&mut Engine, &Rc<Shared>),
 }
 
-fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
+pub(super) fn frame_err(e: FrameError) -> Box<rhai::EvalAltResult> {
     // The frame-memory limit is the user's to raise: name its option.
     let hint = match &e {
         FrameError::MemoryLimit { .. } => " (--max-frame-values)",
@@ -202,6 +205,9 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    sp::SETSCALE,
+    sp::XSTEP,
+    sp::XSTART,
     Command {
         name: "readi2",
         signature: "readi2(F, \"file.mg2\")",
@@ -212,7 +218,8 @@ pub static COMMANDS: &[Command] = &[
                 `examine(F).n` counts them. A file whose length is odd, or that is empty, is an \
                 error, and so is one holding more values than the frame-memory limit \
                 (`--max-frame-values`), refused from its length before it is read. Relative \
-                names resolve in the data folder.",
+                names resolve in the data folder. Before any `setto` the frame's x axis is the \
+                trial's 3 Hz, point p at p/3 s (after one, `setto`'s labelling).",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -233,8 +240,9 @@ pub static COMMANDS: &[Command] = &[
         group: Group::Files,
         summary: "read ASCII numbers (acoeff, bcoeff, limfr, freq) into frame F",
         rules: "Numbers separated by spaces, commas or newlines; text, NaN and infinities are \
-                errors naming the line. Placed as by `readi2`. A file longer than 64 bytes per \
-                value the frame-memory limit allows is refused before it is read.",
+                errors naming the line. Placed as by `readi2`, with its x axis. A file longer \
+                than 64 bytes per value the frame-memory limit allows is refused before it is \
+                read.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -253,10 +261,14 @@ pub static COMMANDS: &[Command] = &[
         name: "readcsv",
         signature: "readcsv(F, \"file.csv\", column)",
         group: Group::Files,
-        summary: "read one CSV column (header name or 1-based number) into frame F",
-        rules: "The first row is the header. Empty cells, text, NaN and infinities are errors \
-                naming the line. Placed as by `readi2`; refused unread when longer than 64 bytes \
-                per value the frame-memory limit allows, as `read`.",
+        summary: "read one CSV column (header name or 1-based number) into frame F; readcsv(F, \"file.csv\", column, time_column) takes F's x axis from a time column",
+        rules: "The first row is the header; lines starting with `#` are comments. Empty cells, \
+                text, NaN and infinities are errors naming the line. Placed as by `readi2`; \
+                refused unread when longer than 64 bytes per value the frame-memory limit \
+                allows, as `read`. With a fourth argument (a time column, in seconds) the whole \
+                column is read into F, whatever the point range, and F's x axis starts at the \
+                first time with the mean step; the times must be steady (each within 1 % of a \
+                step of that grid), else the error names the first irregular data row.",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -270,6 +282,23 @@ pub static COMMANDS: &[Command] = &[
                         s.ws.borrow_mut()
                             .readcsv(f, &path, &column)
                             .map_err(frame_err)?;
+                    Ok(n as i64)
+                },
+            );
+            let s = shared.clone();
+            engine.register_fn(
+                "readcsv",
+                move |f: Dynamic, name: Dynamic, column: Dynamic, time: Dynamic| -> RhaiResult<i64> {
+                    let f = args::frame("readcsv", "the frame", &f)?;
+                    let name = args::text("readcsv", "the file", &name)?;
+                    let column = csv_column(&column)?;
+                    let time = csv_column(&time)?;
+                    let path = s.sandbox.borrow().read_path("readcsv", &name).or_else(fail)?;
+                    let n = s
+                        .ws
+                        .borrow_mut()
+                        .readcsv_timed(f, &path, &column, &time)
+                        .map_err(frame_err)?;
                     Ok(n as i64)
                 },
             );
@@ -302,7 +331,10 @@ pub static COMMANDS: &[Command] = &[
         group: Group::Files,
         summary: "write frames over the range as CSV with columns point, x, fN…",
         rules: "A header row `point,x,f<N>…`; x is the first frame's x labelling. Numbers are \
-                written so that reading them back gives the same values.",
+                written so that reading them back gives the same values. When the first frame \
+                has an x axis of its own (not the global `setto` labelling: a spectrum, a timed \
+                or resampled frame), the frames are written whole, must share its length and \
+                step, and the x column is `x_<unit>` for a unit other than seconds (`x_Hz`).",
         register: |engine, shared| {
             let s = shared.clone();
             engine.register_fn(
@@ -316,6 +348,8 @@ pub static COMMANDS: &[Command] = &[
             );
         },
     },
+    sp::WRITENPY,
+    sp::READNPY,
     Command {
         name: "addc",
         signature: "addc(S, c, D)",
@@ -577,6 +611,28 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    sp::FMT,
+    sp::BUTTER,
+    sp::FILTFILT,
+    sp::LFILTER,
+    sp::MOVMEAN,
+    sp::MOVMEDIAN,
+    sp::WELCH,
+    sp::TFESTIMATE,
+    sp::COHERENCE,
+    sp::RESAMPLE,
+    sp::DECIMATE,
+    sp::INTERP,
+    sp::FINDDELAY,
+    sp::XCORR,
+    sp::SINEFIT,
+    sp::POLYFIT,
+    sp::DETREND,
+    sp::ALLAN,
+    sp::NOISE,
+    sp::FRAME,
+    sp::RAMP,
+    sp::FRLEN,
     Command {
         name: "armfit",
         signature: "armfit() -> #{omega0, period, residual_deg, repaired, filter_delay_s}",
@@ -703,6 +759,9 @@ pub fn markdown() -> String {
         if group != Some(c.group) {
             group = Some(c.group);
             out.push_str(&format!("## {}\n\n", c.group.title()));
+            if c.group == Group::Signal {
+                out.push_str(sp::INTRO);
+            }
         }
         out.push_str(&format!(
             "### `{}`\n\n{}.\n\n{}\n\n",

@@ -13,6 +13,7 @@ mod error;
 pub mod macros;
 pub mod paths;
 pub mod plotting;
+mod sigproc;
 pub mod trial;
 
 pub use error::{Location, ScriptError};

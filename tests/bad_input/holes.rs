@@ -357,11 +357,10 @@ fn writing_the_whole_workspace_streams() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let text = std::fs::read_to_string(rig.root.join("out/all.csv")).unwrap();
     assert_eq!(text.lines().count(), 20_001);
-    assert!(text
-        .lines()
-        .nth(20_000)
-        .unwrap()
-        .starts_with("20000,20000,19999,"));
+    let last: Vec<&str> = text.lines().nth(20_000).unwrap().split(',').collect();
+    assert_eq!(last.len(), 2 + 256);
+    assert_eq!(last[0], "20000");
+    assert!(last[2..].iter().all(|v| *v == "19999"), "{:?}", &last[..4]);
 }
 
 // 8. and 9. Flags with absurd numbers.
