@@ -21,14 +21,17 @@ accs(fit.omega0);
 
 sub(51, 9, 45);              // measured minus encoder-derived rate, deg/s
 let rate = regress(51, 9);
+// The results first, over the analysis range: the plot's narrower range
+// must not change them (it did: rate_rms_diff depended on --set png).
+let results = #{
+    omega0: fit.omega0,
+    repaired: fit.repaired,
+    rate_rms_diff: examine(45).std,
+    scale_deg_s_per_v: 3.0 * rate.slope,
+};
 let png = if is_def_var("png") { png } else { true };
 if png {
     point(3, 303);           // the first 100 s, as the memo's figures show
     plot(51, 9, "rate.png");
 }
-#{
-    omega0: fit.omega0,
-    repaired: fit.repaired,
-    rate_rms_diff: examine(45).std,
-    scale_deg_s_per_v: 3.0 * rate.slope,
-}
+results

@@ -412,6 +412,17 @@ fn scalar_results(value: &Dynamic) -> Vec<(String, String)> {
         .collect()
 }
 
+/// An error for one CSV cell: its message and its place (`--> file:line:col`)
+/// on one line, without the source excerpt and caret the terminal shows.
+pub fn one_line(error: &str) -> String {
+    let mut lines = error.lines();
+    let message = lines.next().unwrap_or_default().trim().to_string();
+    match lines.find_map(|l| l.trim().strip_prefix("--> ")) {
+        Some(place) => format!("{message} (at {place})"),
+        None => message,
+    }
+}
+
 /// Writes `summary.csv`: trial, status, seconds, error, then one column per
 /// result name (in order of first appearance), empty where a trial has none.
 pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
@@ -433,7 +444,7 @@ pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), Strin
             o.trial.clone(),
             if o.ok() { "ok" } else { "failed" }.to_string(),
             format!("{:.4}", o.seconds),
-            o.error.clone().unwrap_or_default(),
+            o.error.as_deref().map(one_line).unwrap_or_default(),
         ];
         for c in &columns {
             let cell = o.results.iter().find(|(k, _)| k == c).map(|(_, v)| v);
@@ -458,6 +469,16 @@ pub fn summary_name(shard: Option<Shard>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_summary_error_cell_is_one_line_with_its_place() {
+        let e = "error: readi2: 'x/phi.mg2' is empty\n  --> s.rhai:3:1\n  |\n3 | readi2(2, \"phi.mg2\");\n  | ^";
+        assert_eq!(
+            one_line(e),
+            "error: readi2: 'x/phi.mg2' is empty (at s.rhai:3:1)"
+        );
+        assert_eq!(one_line("error: plain"), "error: plain");
+    }
 
     #[test]
     fn shard_parses_and_refuses_out_of_range() {

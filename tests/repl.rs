@@ -66,7 +66,7 @@ fn frames_and_variables_persist_across_lines_and_multi_line_entries() {
     let f = fixture("persist");
     let (out, stdout, stderr) = f.repl(
         "point(1, 10);\n\
-         readi2(1, \"roti.mg2\");\n\
+         readi2(1, \"roti.mg2\")\n\
          let total = 0.0;\n\
          for i in 0..3 {\n\
              addc(1, 1.0, 1);\n\
@@ -77,8 +77,9 @@ fn frames_and_variables_persist_across_lines_and_multi_line_entries() {
          :frames\n",
     );
     assert!(out.status.success(), "{stderr}");
-    // readi2 answers with the points it read (the range); the for loop ran
-    // as one entry across four lines: three increments.
+    // readi2 answers with the points it read (the range; a closing `;`
+    // would silence it, as `point(1, 10);` is); the for loop ran as one
+    // entry across four lines: three increments.
     let lines: Vec<&str> = stdout.lines().collect();
     assert_eq!(lines[0], "10", "{stdout}");
     assert_eq!(lines[1], "3.0", "{stdout}");

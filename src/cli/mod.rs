@@ -93,6 +93,27 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// `text` broken at spaces into lines of at most `width` characters, the
+/// lines after the first starting with `indent`.
+fn wrap(text: &str, width: usize, indent: &str) -> String {
+    let mut out = String::new();
+    let mut line = 0;
+    for word in text.split_whitespace() {
+        let len = word.chars().count();
+        if line > 0 && line + 1 + len > width {
+            out.push('\n');
+            out.push_str(indent);
+            line = 0;
+        } else if line > 0 {
+            out.push(' ');
+            line += 1;
+        }
+        out.push_str(word);
+        line += len;
+    }
+    out
+}
+
 /// For fuzzing: parses `args` as the command line and, for `run`, returns
 /// the `--dump` frame list its checks accept (None when anything refuses).
 /// Runs nothing and writes nothing.
@@ -148,10 +169,58 @@ pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
     let mut out = String::new();
     match command {
         Some(name) => {
-            let c = catalog::find(name).ok_or_else(|| {
-                format!("error: no command named `{name}`; `magic help` lists them")
-            })?;
-            let _ = writeln!(out, "{}\n\n  {}\n\n  {}", c.signature, c.summary, c.rules);
+            if let Some(c) = catalog::find(name) {
+                let _ = writeln!(out, "{}\n\n  {}\n\n  {}", c.signature, c.summary, c.rules);
+                return Ok(out);
+            }
+            // The plotting commands (one name may have several forms).
+            let plots: Vec<_> = crate::script::plotting::PLOT_COMMANDS
+                .iter()
+                .filter(|(sig, _)| sig.split('(').next().map(str::trim) == Some(name))
+                .collect();
+            if !plots.is_empty() {
+                for (signature, summary) in plots {
+                    let _ = writeln!(out, "{signature}\n\n  {}\n", wrap(summary, 76, "  "));
+                }
+                return Ok(out);
+            }
+            // A macro: its header, parameters and the file it came from.
+            let mut dirs = Vec::new();
+            dirs.extend(crate::script::macros::env_dirs());
+            let defs = crate::script::macros::load(&dirs).unwrap_or_default();
+            if let Some(def) = defs.iter().find(|d| d.name == name) {
+                let origin = if def.builtin {
+                    format!("built in, {}", def.origin)
+                } else {
+                    def.origin.clone()
+                };
+                let _ = writeln!(
+                    out,
+                    "macro {}({})\n\n  {}\n\n  from {origin}; `magic macros` lists them all",
+                    def.name,
+                    def.params.join(", "),
+                    def.summary
+                );
+                return Ok(out);
+            }
+            let names: Vec<String> = catalog::command_names()
+                .map(str::to_string)
+                .chain(defs.iter().map(|d| d.name.clone()))
+                .collect();
+            let near: Vec<&str> = names
+                .iter()
+                .map(String::as_str)
+                .filter(|n| strsim::levenshtein(n, name) <= 2)
+                .take(3)
+                .collect();
+            return Err(if near.is_empty() {
+                format!("error: no command or macro named `{name}`; `magic help` lists them")
+            } else {
+                format!(
+                    "error: no command or macro named `{name}` (did you mean {}?); `magic help` lists them",
+                    near.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")
+                )
+            });
         }
         None => {
             let width = catalog::COMMANDS
@@ -165,12 +234,30 @@ pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
                     group = Some(c.group);
                     let _ = writeln!(out, "\n{}:", c.group.title());
                 }
-                let pad = width - c.signature.chars().count();
-                let _ = writeln!(out, "  {}{}  {}", c.signature, " ".repeat(pad), c.summary);
+                // Long signatures get the summary on the next line, so no
+                // line is wider than about 100 columns.
+                if width <= 40 || c.signature.chars().count() <= 40 {
+                    let pad = width.min(40).saturating_sub(c.signature.chars().count());
+                    let indent = " ".repeat(4 + width.min(40));
+                    let _ = writeln!(
+                        out,
+                        "  {}{}  {}",
+                        c.signature,
+                        " ".repeat(pad),
+                        wrap(c.summary, 96 - width.min(40), &indent)
+                    );
+                } else {
+                    let _ = writeln!(
+                        out,
+                        "  {}\n      {}",
+                        c.signature,
+                        wrap(c.summary, 90, "      ")
+                    );
+                }
             }
             let _ = writeln!(out, "\n{}:", catalog::Group::Figures.title());
             for (signature, summary) in crate::script::plotting::PLOT_COMMANDS {
-                let _ = writeln!(out, "  {signature}\n      {summary}");
+                let _ = writeln!(out, "  {signature}\n      {}", wrap(summary, 90, "      "));
             }
             let _ = writeln!(
                 out,

@@ -173,7 +173,8 @@ impl Repl {
         }
         match self.run_entry(text) {
             Ok(value) => {
-                if !value.is_unit() {
+                // A closing `;` silences the echo, as in MATLAB and Octave.
+                if !value.is_unit() && !text.ends_with(';') {
                     println!("{}", show(&value));
                 }
                 self.journal.push(text.to_string());

@@ -116,6 +116,22 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     }
     if let (Some(frames), Some(path)) = (dump, args.dump_csv) {
         let ws = session.workspace();
+        // A range like 1-60 may name frames the script never wrote: dump
+        // the others and say which were left out.
+        let (frames, unwritten): (Vec<i64>, Vec<i64>) = frames
+            .into_iter()
+            .partition(|&f| ws.frame(f as usize).is_some());
+        if frames.is_empty() {
+            return Err(
+                "error: --dump: none of the frames asked for was written by the script".into(),
+            );
+        }
+        if !unwritten.is_empty() {
+            eprintln!(
+                "note: --dump: {} never written, left out of the dump",
+                describe_frames(&unwritten)
+            );
+        }
         if path.as_os_str() == "-" {
             let stdout = std::io::stdout();
             let mut lock = stdout.lock();
@@ -165,6 +181,26 @@ fn print_value(value: &Dynamic) {
     } else {
         println!("{value}");
     }
+}
+
+/// `[1, 2, 3, 7]` as "frames 1-3, 7".
+fn describe_frames(frames: &[i64]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < frames.len() {
+        let mut j = i;
+        while j + 1 < frames.len() && frames[j + 1] == frames[j] + 1 {
+            j += 1;
+        }
+        parts.push(if j > i {
+            format!("{}-{}", frames[i], frames[j])
+        } else {
+            frames[i].to_string()
+        });
+        i = j + 1;
+    }
+    let noun = if frames.len() == 1 { "frame" } else { "frames" };
+    format!("{noun} {}", parts.join(", "))
 }
 
 /// `1-40,51,53-56` into frame numbers.

@@ -47,6 +47,9 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
         noise_scale: args.noise,
         ..TrialSpec::new(args.sensor, args.table, args.arm_hz, args.table_hz)
     };
+    if let Some(w) = arm_speed_warning(args.arm_hz) {
+        eprintln!("{w}");
+    }
     let summary =
         rig::simulate(&spec, &args.out, args.overwrite).map_err(|e| format!("error: {e}"))?;
     println!(
@@ -62,6 +65,24 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// A warning for an arm speed the real rig never ran at (it turned at 0.06
+/// to 0.15 Hz); past 3/17 Hz the 3 Hz sampling gives fewer than the 17
+/// samples a turn that armfit's 8 harmonics need.
+fn arm_speed_warning(arm_hz: f64) -> Option<String> {
+    let armfit_limit = 3.0 / 17.0;
+    if arm_hz > armfit_limit {
+        Some(format!(
+            "warning: --arm-hz {arm_hz} is past {armfit_limit:.3} Hz: fewer than 17 samples a turn at 3 Hz, so `magic armfit` will refuse this trial (the rig turned at 0.06 to 0.15 Hz)"
+        ))
+    } else if !(0.06..=0.15).contains(&arm_hz) {
+        Some(format!(
+            "warning: --arm-hz {arm_hz} is outside the 0.06 to 0.15 Hz the rig turned at; the trial is simulated as asked"
+        ))
+    } else {
+        None
+    }
 }
 
 #[derive(Args)]

@@ -164,7 +164,9 @@ impl Workspace {
                 let p = first_point + i;
                 write!(w, "{p},{}", x_axis.x(p))?;
                 for c in &columns {
-                    write!(w, ",{}", c[i])?;
+                    // `+ 0.0` turns −0 (from multc by 0) into 0: "-0" in a
+                    // CSV reads back equal but looks like a sign error.
+                    write!(w, ",{}", c[i] + 0.0)?;
                 }
                 w.write_all(b"\n")?;
             }

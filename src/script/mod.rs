@@ -186,7 +186,9 @@ impl Session {
 
         let mut sources = HashMap::new();
         for def in &macro_defs {
-            if catalog::find(&def.name).is_some() {
+            // Every command name, the plotting ones included: a macro
+            // `save.rhai` would silently replace `save` otherwise.
+            if catalog::is_command(&def.name) {
                 return Err(ScriptError::plain(format!(
                     "{}: a macro cannot be named `{}`: that is a command",
                     def.origin, def.name
@@ -203,9 +205,9 @@ impl Session {
         for def in &macro_defs {
             sources.insert(def.origin.clone(), def.text.clone());
             refuse_dotted_macro(&def.origin, &def.text, &macro_defs, &sources)?;
-            let mut ast = engine
-                .compile(&def.text)
-                .map_err(|e| ScriptError::from_parse(&e, &def.origin, &sources))?;
+            let mut ast = engine.compile(&def.text).map_err(|e| {
+                ScriptError::from_parse(&macro_arity(e, &macro_defs), &def.origin, &sources)
+            })?;
             ast.set_source(def.origin.as_str());
             shared
                 .macros
@@ -297,10 +299,9 @@ impl Session {
     pub fn compile(&mut self, label: &str, text: &str) -> Result<AST, ScriptError> {
         self.sources.insert(label.to_string(), text.to_string());
         refuse_dotted_macro(label, text, &self.macro_defs, &self.sources)?;
-        let mut ast = self
-            .engine
-            .compile(text)
-            .map_err(|e| ScriptError::from_parse(&e, label, &self.sources))?;
+        let mut ast = self.engine.compile(text).map_err(|e| {
+            ScriptError::from_parse(&macro_arity(e, &self.macro_defs), label, &self.sources)
+        })?;
         ast.set_source(label);
         Ok(ast)
     }
@@ -345,6 +346,35 @@ impl Session {
     }
 }
 
+/// A macro call with the wrong number of arguments fails in Rhai's parser
+/// as "Expecting ',' for 'expt' expression": say what the macro takes.
+fn macro_arity(err: rhai::ParseError, macros: &[MacroDef]) -> rhai::ParseError {
+    let text = err.0.to_string();
+    let called = ["Expecting ',' for '", "Expecting ')' for '"]
+        .iter()
+        .find_map(|p| text.strip_prefix(p))
+        .and_then(|rest| rest.strip_suffix("' expression"));
+    match called.and_then(|name| macros.iter().find(|m| m.name == name)) {
+        Some(m) => {
+            let params = m.params.join(", ");
+            let message = format!(
+                "macro `{}` takes {} argument{} ({params}): call it as `{}({params})`",
+                m.name,
+                m.params.len(),
+                if m.params.len() == 1 { "" } else { "s" },
+                m.name
+            );
+            rhai::ParseError(
+                Box::new(rhai::ParseErrorType::BadInput(
+                    rhai::LexError::ImproperSymbol(String::new(), message),
+                )),
+                err.1,
+            )
+        }
+        None => err,
+    }
+}
+
 /// The names every script sees as constants.
 pub const CONSTANTS: [&str; 2] = ["pie", "g"];
 
@@ -378,7 +408,12 @@ pub fn parse_assignment(text: &str) -> Result<(&str, Dynamic), String> {
     } else if let Ok(b) = value.parse::<bool>() {
         Dynamic::from_bool(b)
     } else {
-        Dynamic::from(value.to_string())
+        // `--set 'name="a b"'`: the quotes are the shell user's, not the value's.
+        let unquoted = ['"', '\'']
+            .iter()
+            .find_map(|&q| value.strip_prefix(q).and_then(|v| v.strip_suffix(q)))
+            .unwrap_or(value);
+        Dynamic::from(unquoted.to_string())
     };
     Ok((name, dynamic))
 }

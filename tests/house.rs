@@ -1,0 +1,363 @@
+//! Issue 10's frictions, as a new user met them, through the real binary:
+//! each test fails on the code before the fix.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn magic() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_magic"))
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("magic-house-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(out: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A simulated, arm-fitted trial.
+fn trial(dir: &Path, sensor: magic::rig::SensorKind, table: magic::rig::TableKind) {
+    let spec = magic::rig::TrialSpec {
+        points: 1024,
+        ..magic::rig::TrialSpec::new(sensor, table, 0.12, 0.17)
+    };
+    magic::rig::simulate(&spec, dir, false).unwrap();
+    magic::armfit::armfit_folder(dir).unwrap();
+}
+
+fn value(stdout: &str, name: &str) -> f64 {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix(&format!("{name} = ")))
+        .unwrap_or_else(|| panic!("no {name} in {stdout}"))
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn help_knows_plot_commands_and_macros() {
+    for (name, says) in [
+        ("plot", "plot(F1, F2, ...) -> path"),
+        ("save", "save(fig, \"file.png\")"),
+        ("accs", "macro accs(freq)"),
+        ("expt", "macro expt(plate, sensor)"),
+    ] {
+        let out = magic().args(["help", name]).output().unwrap();
+        let (stdout, stderr) = text(&out);
+        assert!(out.status.success(), "{name}: {stderr}");
+        assert!(stdout.contains(says), "{name}: {stdout}");
+    }
+    let out = magic().args(["help", "savee"]).output().unwrap();
+    assert!(text(&out).1.contains("did you mean `save`"));
+    // No line of the listing is wider than about 100 columns.
+    let out = magic().arg("help").output().unwrap();
+    let widest = text(&out)
+        .0
+        .lines()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap();
+    assert!(widest <= 104, "{widest} columns");
+}
+
+#[test]
+fn a_macro_named_like_a_plotting_command_is_refused() {
+    let root = temp("save-macro");
+    let dir = root.join("macros");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("save.rhai"), "// macro save\nprint(1);\n").unwrap();
+    let script = root.join("s.rhai");
+    std::fs::write(&script, "1\n").unwrap();
+    let run = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&dir)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg("--macros")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&run);
+    assert!(!run.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("cannot be named `save`: that is a command"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_macro_called_with_the_wrong_number_of_arguments_says_what_it_takes() {
+    let dir = temp("arity");
+    let script = dir.join("s.rhai");
+    std::fs::write(&script, "expt(1);\n").unwrap();
+    let out = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&dir)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&out);
+    assert!(
+        stderr.contains(
+            "macro `expt` takes 2 arguments (plate, sensor): call it as `expt(plate, sensor)`"
+        ),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_gyro_example_takes_the_table_from_the_trial() {
+    let dir = temp("gyro-vert");
+    let data = dir.join("t");
+    trial(
+        &data,
+        magic::rig::SensorKind::Gyro,
+        magic::rig::TableKind::Vert,
+    );
+    let run = |extra: &[&str]| {
+        magic()
+            .args(["run", "examples/gyro.rhai", "--data"])
+            .arg(&data)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    // No --set: trial.toml says table = "vert", so plate 0. The gyro's
+    // pitch against the pitching table's Eq. for pitch is within a few
+    // hundredths of a degree (14° with the yawing table's by mistake).
+    let out = run(&[]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    assert!(value(&stdout, "pitch_rms_diff_deg") < 0.1, "{stdout}");
+    assert!(!stderr.contains("warning"), "{stderr}");
+    // A contradicting --set is obeyed, with a warning.
+    let out = run(&["--set", "plate=1"]);
+    let (_, stderr) = text(&out);
+    assert!(
+        stderr.contains("warning: plate = 1") && stderr.contains("\"vert\""),
+        "{stderr}"
+    );
+    // A folder with no trial.toml and no --set is refused, saying how to fix it.
+    std::fs::remove_file(data.join("trial.toml")).unwrap();
+    let out = run(&[]);
+    let (_, stderr) = text(&out);
+    assert!(!out.status.success());
+    assert!(stderr.contains("--set plate=0"), "{stderr}");
+}
+
+#[test]
+fn scripts_see_the_trial_map_under_run() {
+    let dir = temp("trial-map");
+    let data = dir.join("w1");
+    trial(
+        &data,
+        magic::rig::SensorKind::Watson,
+        magic::rig::TableKind::Horiz,
+    );
+    let script = dir.join("s.rhai");
+    std::fs::write(
+        &script,
+        "#{ name: trial.name, table: trial.table, sensor: trial.sensor, points: trial.spec.points }\n",
+    )
+    .unwrap();
+    let out = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&data)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    for line in [
+        "name = w1",
+        "table = horiz",
+        "sensor = watson",
+        "points = 1024",
+    ] {
+        assert!(stdout.contains(line), "{line}: {stdout}");
+    }
+}
+
+#[test]
+fn dumps_and_csv_write_zero_not_minus_zero_and_skip_unwritten_frames() {
+    let dir = temp("dump");
+    let data = dir.join("t");
+    trial(
+        &data,
+        magic::rig::SensorKind::Watson,
+        magic::rig::TableKind::Horiz,
+    );
+    let script = dir.join("s.rhai");
+    std::fs::write(
+        &script,
+        "point(1, 8);\nreadi2(1, \"roti.mg2\");\nmultc(1, -1.0, 2);\nmultc(2, 0.0, 3);\n",
+    )
+    .unwrap();
+    let csv = dir.join("d.csv");
+    let out = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&data)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .args(["--dump", "1-5", "--dump-csv"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("frames 4-5 never written"), "{stderr}");
+    let body = std::fs::read_to_string(&csv).unwrap();
+    assert!(body.starts_with("point,x,f1,f2,f3\n"), "{body}");
+    assert!(!body.contains("-0\n") && !body.contains("-0,"), "{body}");
+    // To standard output with `-`.
+    let out = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&data)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .args(["--dump", "1,3", "--dump-csv", "-"])
+        .output()
+        .unwrap();
+    let (stdout, _) = text(&out);
+    assert_eq!(stdout.lines().count(), 9, "{stdout}");
+    assert!(stdout.starts_with("point,x,f1,f3\n"), "{stdout}");
+}
+
+#[test]
+fn set_strips_the_shell_users_quotes() {
+    let dir = temp("quotes");
+    let script = dir.join("s.rhai");
+    std::fs::write(&script, "name\n").unwrap();
+    let out = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&dir)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .args(["--set", "name=\"a b\""])
+        .output()
+        .unwrap();
+    assert_eq!(text(&out).0.trim(), "a b");
+}
+
+#[test]
+fn simulate_warns_of_an_arm_speed_the_rig_never_ran() {
+    let dir = temp("armhz");
+    let out = magic()
+        .args([
+            "simulate",
+            "--sensor",
+            "watson",
+            "--table",
+            "horiz",
+            "--arm-hz",
+            "0.5",
+            "--table-hz",
+            "0.17",
+            "--points",
+            "64",
+            "--out",
+        ])
+        .arg(dir.join("t"))
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&out);
+    assert!(
+        stderr.contains("warning: --arm-hz 0.5") && stderr.contains("armfit"),
+        "{stderr}"
+    );
+    let again = magic()
+        .args([
+            "simulate",
+            "--sensor",
+            "watson",
+            "--table",
+            "horiz",
+            "--arm-hz",
+            "0.5",
+            "--table-hz",
+            "0.17",
+            "--points",
+            "64",
+            "--out",
+        ])
+        .arg(dir.join("t"))
+        .output()
+        .unwrap();
+    assert!(text(&again).1.contains("--overwrite"));
+}
+
+#[test]
+fn a_semicolon_silences_the_repl_echo() {
+    use std::io::Write;
+    let dir = temp("repl");
+    let mut child = magic()
+        .args(["repl", "--no-startup", "--data"])
+        .arg(&dir)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .env("MAGIC_CONFIG_DIR", dir.join("config"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"let x = 41;\nx + 1;\nx + 2\n")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(text(&out).0.trim(), "43");
+}
+
+#[test]
+fn the_batch_example_results_do_not_depend_on_the_plot() {
+    let dir = temp("png");
+    let data = dir.join("w");
+    trial(
+        &data,
+        magic::rig::SensorKind::Watson,
+        magic::rig::TableKind::Horiz,
+    );
+    let run = |png: &str, out: &str| {
+        let r = magic()
+            .args(["batch", "--quiet", "--script", "examples/batch_watson.rhai"])
+            .arg(&data)
+            .arg("--out")
+            .arg(dir.join(out))
+            .args(["--set", &format!("png={png}")])
+            .output()
+            .unwrap();
+        assert!(r.status.success(), "{}", text(&r).1);
+        std::fs::read_to_string(dir.join(out).join("summary.csv")).unwrap()
+    };
+    let cells = |summary: String| -> Vec<String> {
+        let line = summary.lines().nth(1).unwrap().to_string();
+        line.split(',').skip(4).map(str::to_string).collect()
+    };
+    assert_eq!(cells(run("true", "a")), cells(run("false", "b")));
+}
