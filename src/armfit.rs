@@ -15,7 +15,7 @@ use crate::dsp::delay::wrap_deg_180;
 use crate::dsp::flyback::repair_flybacks;
 use crate::dsp::median;
 use crate::io::{ascii, mg2, IoError};
-use crate::rig::constants::{ARM_HARMONICS, FILTER_CORNER_HZ, FILTER_ORDER, SAMPLE_HZ};
+use crate::memo::{ARM_HARMONICS, FILTER_CORNER_HZ, FILTER_ORDER, SAMPLE_HZ};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 use std::fmt;

@@ -10,7 +10,8 @@
 
 pub mod arm;
 pub mod calibration;
-pub mod constants;
+/// The memo's numbers, under the name the twin has always used.
+pub use crate::memo as constants;
 pub mod incidental;
 pub mod kinematics;
 pub mod record;

@@ -752,8 +752,13 @@ pub fn markdown() -> String {
            left unchanged.\n\
          - Relative file names read from the data folder (`--data`) and write to the output \
            folder (`--out`). Outputs are written to a temporary file and renamed.\n\
-         - Constants: `pie` = π, `g` = 9.8062 m/s² (the memo's value).\n\n",
+         - The sandbox, its threat model and every limit: `docs/security.md`.\n",
     );
+    // From the one constants module, not typed again here.
+    out.push_str(&format!(
+        "- Constants: `pie` = π, `g` = {} m/s² (the memo's value).\n\n",
+        crate::memo::GRAVITY_M_S2
+    ));
     let mut group = None;
     for c in COMMANDS {
         if group != Some(c.group) {

@@ -28,8 +28,8 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-/// The memo's value of g, m/s² (macro `accs`: `g = 9.8062`).
-pub const G: f64 = 9.8062;
+/// The memo's value of g, m/s² (macro `accs`: `g = 9.8062`), for scripts.
+pub const G: f64 = crate::memo::GRAVITY_M_S2;
 
 /// The highest call-depth limit a session accepts. Each level of a Rhai
 /// call costs several kilobytes of native stack (about 5 KB at the dev

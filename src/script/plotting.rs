@@ -116,7 +116,7 @@ fn sample_dt(ws: &Workspace, number: i64) -> f64 {
     if axis != crate::frames::XAxis::POINTS && dt.is_finite() && dt > 0.0 {
         return dt;
     }
-    1.0 / crate::rig::constants::SAMPLE_HZ
+    1.0 / crate::memo::SAMPLE_HZ
 }
 
 /// The PSD of frame `number` over the range.
