@@ -382,8 +382,9 @@ fn run_in(
     for (var, value) in vars {
         session.set_var(var, value.clone());
     }
-    // `trial` (the folder's name and trial.toml) was set by `retarget`.
-    let _ = name;
+    // `trial` (the folder's name and trial.toml) was set by `retarget`;
+    // prints say which trial they come from (workers run side by side).
+    session.set_print_prefix(&format!("[{name}] "));
     let value = session.run_ast(ast).map_err(|e| e.to_string())?;
     Ok(scalar_results(&value))
 }

@@ -1,5 +1,5 @@
 //! armfit on simulated trials: it must recover the arm-speed law the rig
-//! used (ω0 to 1e-5 relative, every a_n, b_n to 1e-3) and find every planted
+//! used (ω0 to 1e-5 relative, every a_n, b_n to 3e-4) and find every planted
 //! fly-back sample from the arm-angle data alone; and fail cleanly on bad input.
 
 use magic::armfit::{armfit_folder, fit_folder, ArmfitError};
@@ -29,8 +29,10 @@ fn check_recovery(arm_hz: f64, seed: u64) {
             (report.a[n] - record.arm.a[n]).abs(),
             (report.b[n] - record.arm.b[n]).abs(),
         );
+        // Measured errors are ~1e-4 at most; 3e-4 is well under the smallest
+        // harmonic the twin draws (1e-3 would be 40 % of it).
         assert!(
-            da < 1e-3 && db < 1e-3,
+            da < 3e-4 && db < 3e-4,
             "n={}: a off {da:e}, b off {db:e}\n{report}",
             n + 1
         );

@@ -278,6 +278,15 @@ fn check_c(
         "{} frame {frame}: port {port:.5} not better than listing {list:.5}",
         c.label
     );
+    // The strapdown laterals hold the gravity-tilt term the listing drops
+    // (0.07 m/s² rms): bound them absolutely, not only against the listing.
+    if frame == 33 || frame == 37 {
+        assert!(
+            port <= 0.005,
+            "{} frame {frame}: {port:.5} m/s² rms against the kinematics, over 0.005",
+            c.label
+        );
+    }
     (port, list)
 }
 

@@ -361,3 +361,29 @@ fn the_batch_example_results_do_not_depend_on_the_plot() {
     };
     assert_eq!(cells(run("true", "a")), cells(run("false", "b")));
 }
+
+#[test]
+fn batch_prints_say_which_trial_they_come_from() {
+    let dir = temp("batch-print");
+    let (a, b) = (dir.join("ta"), dir.join("tb"));
+    for d in [&a, &b] {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    let script = dir.join("p.rhai");
+    std::fs::write(&script, "print(\"n = \" + trial.name);\n#{ ok: 1 }\n").unwrap();
+    let out = magic()
+        .args(["batch", "--quiet", "--jobs", "2", "--script"])
+        .arg(&script)
+        .arg(&a)
+        .arg(&b)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stdout.contains("[ta] n = ta") && stdout.contains("[tb] n = tb"),
+        "{stdout}"
+    );
+}

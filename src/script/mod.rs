@@ -115,6 +115,9 @@ pub struct Shared {
     printed: Cell<u64>,
     /// The `trial` map of the data folder (name and trial.toml).
     pub(crate) trial: RefCell<rhai::Map>,
+    /// Put before every `print` line (a batch sets `[trial] `, so the
+    /// lines of parallel trials can be told apart).
+    print_prefix: RefCell<String>,
 }
 
 /// Most bytes `print` and `debug` may write in one run: past this a
@@ -177,6 +180,7 @@ impl Session {
             max_memory: options.limits.max_memory,
             printed: Cell::new(0),
             trial: RefCell::new(trial::metadata(&options.data_dir)),
+            print_prefix: RefCell::new(String::new()),
         });
 
         let mut engine = Engine::new();
@@ -243,6 +247,11 @@ impl Session {
         *self.shared.ws.borrow_mut() = ws;
         self.scope.clear();
         self.push_constants();
+    }
+
+    /// Text put before every line `print` writes.
+    pub fn set_print_prefix(&mut self, prefix: &str) {
+        *self.shared.print_prefix.borrow_mut() = prefix.to_string();
     }
 
     /// Sets a script variable (`--set NAME=VALUE`).
@@ -562,7 +571,8 @@ fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
         engine.on_print(move |text| {
             if count(&out, text) {
                 // A closed stdout is the reader's choice, not a script error.
-                let _ = writeln!(std::io::stdout().lock(), "{text}");
+                let prefix = out.print_prefix.borrow();
+                let _ = writeln!(std::io::stdout().lock(), "{prefix}{text}");
             }
         });
         engine.on_debug(move |text, source, pos| {
