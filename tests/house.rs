@@ -387,3 +387,55 @@ fn batch_prints_say_which_trial_they_come_from() {
         "{stdout}"
     );
 }
+
+#[test]
+fn repl_frames_statistics_cover_only_the_range() {
+    use std::io::Write;
+    let dir = temp("frames-stats");
+    let data = dir.join("t");
+    std::fs::create_dir_all(&data).unwrap();
+    // Counts 100, 200, …, 1000: the range 3..5 holds 300, 400, 500.
+    let counts: Vec<i16> = (1..=10).map(|k| 100 * k).collect();
+    magic::io::mg2::write_i2(&data.join("c.mg2"), &counts).unwrap();
+    let mut child = magic()
+        .args(["repl", "--no-startup", "--data"])
+        .arg(&data)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .env("MAGIC_CONFIG_DIR", dir.join("config"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"point(1, 10);\nreadi2(1, \"c.mg2\");\npoint(3, 5);\naddc(1, 0.0, 30);\nwritecsv(\"w.csv\", [1, 30]);\n:frames\n")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    for frame in ["1", "30"] {
+        let row: Vec<&str> = stdout
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(frame))
+            .unwrap_or_else(|| panic!("{stdout}"))
+            .split_whitespace()
+            .collect();
+        // min, max, mean over points 3..5 only: no zero padding, no point 10.
+        assert_eq!(
+            &row[2..5],
+            ["300.000000", "500.000000", "400.000000"],
+            "{stdout}"
+        );
+    }
+    // A frame read at the trial's 3 Hz follows the range in writecsv too.
+    let csv = std::fs::read_to_string(dir.join("out/w.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(
+        csv.lines().nth(1).unwrap().starts_with("3,1,300,300"),
+        "{csv}"
+    );
+}

@@ -237,13 +237,26 @@ impl Repl {
             println!("no frames written yet");
             return;
         }
+        let range = ws.range();
         println!(
-            "{:>5} {:>7} {:>12} {:>12} {:>12}  last written by  x axis",
-            "frame", "points", "min", "max", "mean"
+            "{:>5} {:>7} {:>12} {:>12} {:>12}  last written by  x axis   (statistics over points {}..{}, the range, clipped to each frame; whole frames for frames with axes of their own)",
+            "frame", "points", "min", "max", "mean", range.first, range.last
         );
         for n in written {
             let Some(f) = ws.frame(n) else { continue };
-            let v = &f.values;
+            // As `examine` sees it: the points of the range the frame holds,
+            // not the zeros before the range or raw points past it.
+            let own_axis = ws.is_own_axis(f.x_axis);
+            let v: &[f64] = if own_axis {
+                &f.values
+            } else {
+                let end = range.last.min(f.values.len());
+                if range.first > end {
+                    &[]
+                } else {
+                    &f.values[range.first - 1..end]
+                }
+            };
             let min = v.iter().copied().fold(f64::INFINITY, f64::min);
             let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
@@ -254,7 +267,7 @@ impl Repl {
             };
             println!(
                 "{n:>5} {:>7} {:>12.6} {:>12.6} {:>12.6}  {}  from {} step {} {unit}",
-                v.len(),
+                f.values.len(),
                 min,
                 max,
                 mean,

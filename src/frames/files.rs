@@ -112,7 +112,7 @@ impl Workspace {
         // timed frame) are written whole; frames on the global labelling
         // over the range, as MAGIC does.
         let first_axis = self.axis_of(command, frames[0])?;
-        let whole = first_axis != self.x_axis;
+        let whole = self.is_own_axis(first_axis);
         let mut columns: Vec<&[f64]> = Vec::with_capacity(frames.len());
         let (x_name, x_axis, first_point, rows) = if whole {
             let len = self.whole(command, frames[0])?.len();

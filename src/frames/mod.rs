@@ -307,6 +307,17 @@ impl Workspace {
         self.x_axis
     }
 
+    /// Whether `axis` is a frame's own (a spectrum's, a resampled or timed
+    /// frame's, one from `setscale`), so the frame is used whole, not over
+    /// the point range. The global labelling is not, and neither is the
+    /// trial's 3 Hz labelling `readi2` and `read` give before any `setto`:
+    /// those frames follow the range, as in MAGIC.
+    pub fn is_own_axis(&self, axis: XAxis) -> bool {
+        let dt = 1.0 / TRIAL_SAMPLE_HZ;
+        let trial = XAxis::uniform(dt, dt, "s");
+        axis != self.x_axis && !(self.x_axis == XAxis::POINTS && axis == trial)
+    }
+
     /// A frame, if it has been written.
     pub fn frame(&self, number: usize) -> Option<&Frame> {
         self.frames.get(number).and_then(|f| f.as_ref())

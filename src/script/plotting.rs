@@ -53,7 +53,7 @@ pub(crate) fn frame_xy(
     // one given `setscale`) is drawn whole; frames on the global labelling
     // over the point range, as MAGIC does.
     if let Some(frame) = ws.frame(number.max(0) as usize) {
-        if frame.x_axis != ws.x_axis() {
+        if ws.is_own_axis(frame.x_axis) {
             let x = (1..=frame.values.len())
                 .map(|p| frame.x_axis.x(p))
                 .collect();
