@@ -5,7 +5,11 @@
 // plate 1 (default): yawing table; compare 56 with 30 (vertical), 53 with 27
 // (fore-aft), 54 with 26 (lateral), 51 with 28 (pitch) and 52 with 29 (roll).
 // plate 0: pitching table; compare 56 with 30, 53 with 34, 54 with 35 and the
-// pitch-coupling overlay phi/585 (frame 46), 51 with 6 (pitch), 52 with 29.
+// pitch-coupling overlay phi/585 (frame 46), 51 with 6 (pitch), and 52 with
+// the pitching table's roll beta / cos(phi + gamma) (frame 47 = 17 / 7): on
+// that table the package's roll gimbal sees the incidental roll beta (frame
+// 17), divided by the cosine of the pitch it is tilted through; frame 29 is
+// the yawing table's roll, mixed with pitch through the yaw.
 
 let plate = if is_def_var("plate") { plate } else { 1 };
 expt(plate, 1);
@@ -28,7 +32,8 @@ if plate == 1 {
     sub(53, 34, 42);
     sub(54, 35, 43);
     sub(51, 6, 44);
-    sub(52, 29, 45);
+    div(17, 7, 47);
+    sub(52, 47, 45);
     // The memo's overlay: 1 % of pitch as roll puts g phi / 585 into lateral.
     multc(2, 1.0 / 585.0, 46);
 }

@@ -306,3 +306,58 @@ fn no_stale_goldens() {
         );
     }
 }
+
+/// Time plots span at least the memo's ~100 s and, where the arm and table
+/// beat, at least 1.5 beat periods 1/|ν − ω| (from the trial definitions,
+/// independent of what the figure builder measures).
+#[test]
+fn time_plots_show_100_s_and_one_and_a_half_beats() {
+    for number in [7, 17, 19, 24] {
+        let f = figure(number, None);
+        let def = &simulated()[figure_trials(number).unwrap()[0]].def;
+        let beat = 1.0 / (def.table_hz - def.arm_hz).abs();
+        for s in &f.series {
+            let span = s.x.last().unwrap() - s.x.first().unwrap();
+            assert!(span >= 99.6, "Figure {number}, {}: {span} s", s.label);
+            assert!(
+                span >= 1.5 * beat - 0.4,
+                "Figure {number}: {span} s, beat {beat} s"
+            );
+        }
+    }
+}
+
+/// Figs. 19 and 21 draw the rate at the memo's 3.18 °/s/V: frame 51 (read at
+/// the maker's 3 °/s/V) times 1.06, and the caption says so.
+#[test]
+fn watson_figure_uses_the_memo_scale() {
+    let f = figure(19, None);
+    let t = &simulated()["watson_h"];
+    let measured = f
+        .series
+        .iter()
+        .find(|s| s.label.starts_with("measured"))
+        .expect("a measured series");
+    let first = t.x.iter().position(|x| *x == measured.x[0]).unwrap();
+    for (k, y) in measured.y.iter().enumerate() {
+        let want = t.frames[&51][first + k] * 1.06;
+        assert!(
+            (y - want).abs() < 1e-9 * want.abs().max(1.0),
+            "{y} vs {want}"
+        );
+    }
+    assert!(f.caption.contains("3.18 °/s/V"), "{}", f.caption);
+}
+
+/// Fig. 10's caption names the peaks found on the spectrum: the memo's sum
+/// and difference frequencies, and no peak at the arm frequency alone.
+#[test]
+fn fig10_caption_names_measured_peaks() {
+    let f = figure(10, None);
+    assert!(
+        f.caption.contains("(ν−ω)") && f.caption.contains("(ν+ω)"),
+        "{}",
+        f.caption
+    );
+    assert!(!f.caption.contains("Hz (ω)"), "{}", f.caption);
+}

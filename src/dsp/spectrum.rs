@@ -82,6 +82,56 @@ impl Spectrum {
             * self.resolution_hz()
     }
 
+    /// Local maxima of the PSD above DC that reach `min_fraction` of the
+    /// largest bin, strongest first, at most `max_count`, each at least
+    /// `min_separation_bins` bins from a stronger one. The frequency of each
+    /// is refined by a parabola through the log power of the bin and its two
+    /// neighbours (exact for a Gaussian-shaped peak, within a tenth of a bin
+    /// for a Hann-windowed sinusoid).
+    pub fn peaks(
+        &self,
+        min_fraction: f64,
+        max_count: usize,
+        min_separation_bins: usize,
+    ) -> Vec<SpectralPeak> {
+        let p = &self.psd;
+        let top = p.iter().skip(1).fold(0.0f64, |m, v| m.max(*v));
+        if top <= 0.0 || p.len() < 3 {
+            return Vec::new();
+        }
+        let mut candidates: Vec<usize> = (1..p.len() - 1)
+            .filter(|&k| p[k] > p[k - 1] && p[k] >= p[k + 1] && p[k] >= min_fraction * top)
+            .collect();
+        candidates.sort_by(|a, b| p[*b].total_cmp(&p[*a]));
+        let mut chosen: Vec<usize> = Vec::new();
+        for k in candidates {
+            if chosen.len() >= max_count {
+                break;
+            }
+            if chosen.iter().all(|c| c.abs_diff(k) >= min_separation_bins) {
+                chosen.push(k);
+            }
+        }
+        let df = self.resolution_hz();
+        chosen
+            .into_iter()
+            .map(|k| {
+                let (a, b, c) = (p[k - 1].ln(), p[k].ln(), p[k + 1].ln());
+                let curvature = a - 2.0 * b + c;
+                let shift = if curvature < 0.0 && a.is_finite() && c.is_finite() {
+                    (0.5 * (a - c) / curvature).clamp(-0.5, 0.5)
+                } else {
+                    0.0
+                };
+                SpectralPeak {
+                    frequency_hz: (k as f64 + shift) * df,
+                    psd: p[k],
+                    bin: k,
+                }
+            })
+            .collect()
+    }
+
     /// A copy with the PSD multiplied by `factor` at every bin strictly below
     /// `cutoff_hz` (Fig. 20: the rate spectrum ×1000 below 0.132 Hz).
     pub fn scaled_below(&self, cutoff_hz: f64, factor: f64) -> Result<Spectrum, SpectrumError> {
@@ -98,6 +148,16 @@ impl Spectrum {
         }
         Ok(scaled)
     }
+}
+
+/// A local maximum of a spectrum (`Spectrum::peaks`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectralPeak {
+    /// Interpolated frequency of the peak.
+    pub frequency_hz: f64,
+    /// PSD of the peak's bin.
+    pub psd: f64,
+    pub bin: usize,
 }
 
 /// One-sided PSD of `samples` taken every `dt_s` seconds, mean removed.
@@ -240,5 +300,26 @@ mod tests {
             assert_eq!(*b, expected);
         }
         assert!(s.scaled_below(f64::NAN, 2.0).is_err());
+    }
+
+    #[test]
+    fn peaks_finds_two_sinusoids_between_bins_strongest_first() {
+        let n = 2048;
+        // 0.1178 and 0.2511 Hz: the gyro trial's arm and 2ω+ν-like lines, off-bin.
+        let (f1, f2) = (0.1178, 0.2511);
+        let x: Vec<f64> = sine(n, f1, 1.0, 0.0)
+            .iter()
+            .zip(sine(n, f2, 0.3, 0.0))
+            .map(|(a, b)| a + b)
+            .collect();
+        let s = power_spectrum(&x, DT_S, Window::Hann).unwrap();
+        let peaks = s.peaks(1e-3, 5, 4);
+        assert_eq!(peaks.len(), 2, "{peaks:?}");
+        let df = s.resolution_hz();
+        assert!((peaks[0].frequency_hz - f1).abs() < 0.1 * df, "{peaks:?}");
+        assert!((peaks[1].frequency_hz - f2).abs() < 0.1 * df, "{peaks:?}");
+        // Power ratio (1/0.3)² = 11.1, within the scalloping of a Hann bin.
+        let ratio = peaks[0].psd / peaks[1].psd;
+        assert!((ratio / 11.11 - 1.0).abs() < 0.5, "{ratio}");
     }
 }

@@ -14,8 +14,17 @@ pub const FIGURE_NUMBERS: [u32; 24] = [
     5, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30,
 ];
 
-/// The time window shown, seconds (like the memo's plots: a few cycles).
-pub const WINDOW_S: (f64, f64) = (60.0, 100.0);
+/// Where every time plot starts, seconds: past the Butterworth's start-up.
+pub const WINDOW_START_S: f64 = 60.0;
+/// The shortest time window shown, seconds: the memo's time plots span about 100 s.
+pub const WINDOW_MIN_S: f64 = 100.0;
+/// Where the trial beats (arm and table at different frequencies), a time
+/// plot shows at least this many beat periods 1/|ν − ω|.
+pub const MIN_BEAT_PERIODS: f64 = 1.5;
+/// The Watson scale the memo's Figs. 19 and 21 use, °/s/V (the maker's is 3).
+pub const WATSON_MEMO_SCALE_DEG_S_PER_V: f64 = 3.18;
+/// The Watson scale the example script reads frame 51 with, °/s/V.
+pub const WATSON_MAKER_SCALE_DEG_S_PER_V: f64 = 3.0;
 
 /// One figure to draw.
 #[derive(Debug, Clone)]
@@ -39,12 +48,44 @@ pub(super) fn get<'a>(
         .ok_or_else(|| format!("paper: trial {key} is missing"))
 }
 
-/// The window of a frame: (x, y) with x in `WINDOW_S`.
+/// The arm frequency armfit measured, Hz (ω0 / 2π).
+pub fn arm_hz_measured(t: &TrialResult) -> f64 {
+    t.omega0_rad_s / (2.0 * std::f64::consts::PI)
+}
+
+/// The table drive frequency found on the spectrum of the table angle
+/// (frame 2), Hz, or the trial's setting if the spectrum cannot be taken.
+pub fn table_hz_measured(t: &TrialResult) -> f64 {
+    spectrum_of(t, 2)
+        .ok()
+        .and_then(|s| s.peaks(0.0, 1, 1).first().map(|p| p.frequency_hz))
+        .unwrap_or(t.def.table_hz)
+}
+
+/// The beat period 1/|ν − ω| of the measured arm and table frequencies, s,
+/// or None when they coincide within a frequency bin of the record.
+pub fn beat_period_s(t: &TrialResult) -> Option<f64> {
+    let record_s = t.x.len() as f64 / SAMPLE_HZ;
+    let d = (table_hz_measured(t) - arm_hz_measured(t)).abs();
+    (d * record_s > 1.0).then(|| 1.0 / d)
+}
+
+/// The time window of the trial's plots, seconds: from `WINDOW_START_S`,
+/// `WINDOW_MIN_S` long or `MIN_BEAT_PERIODS` beat periods if longer, within the record.
+pub fn window(t: &TrialResult) -> (f64, f64) {
+    let beats = beat_period_s(t).map_or(0.0, |p| MIN_BEAT_PERIODS * p);
+    let last = t.x.last().copied().unwrap_or(0.0);
+    let end = (WINDOW_START_S + WINDOW_MIN_S.max(beats)).min(last);
+    (WINDOW_START_S.min(end), end)
+}
+
+/// The window of a frame: (x, y) with x in [`window`].
 fn win(t: &TrialResult, n: i64) -> (Vec<f64>, Vec<f64>) {
+    let (a, b) = window(t);
     let y = t.frame(n);
     t.x.iter()
         .zip(y)
-        .filter(|(x, _)| (WINDOW_S.0..=WINDOW_S.1).contains(*x))
+        .filter(|(x, _)| (a..=b).contains(*x))
         .map(|(x, y)| (*x, *y))
         .unzip()
 }
@@ -52,6 +93,130 @@ fn win(t: &TrialResult, n: i64) -> (Vec<f64>, Vec<f64>) {
 fn win_map(t: &TrialResult, n: i64, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
     let (x, y) = win(t, n);
     (x, y.into_iter().map(f).collect())
+}
+
+/// Agreement of a measured and a calculated series over the same samples.
+#[derive(Debug, Clone, Copy)]
+pub struct Agreement {
+    /// Half the peak-to-peak of each, over the window.
+    pub measured_amplitude: f64,
+    pub calculated_amplitude: f64,
+    /// rms of measured − calculated.
+    pub rms_difference: f64,
+    /// Mean of measured − calculated.
+    pub mean_difference: f64,
+    /// Lag of the measured behind the calculated, s, at the peak of their
+    /// cross-correlation (mean removed) within ±2 s, refined by a parabola.
+    pub lag_s: f64,
+    /// The normalised cross-correlation at that peak (1 = same shape).
+    pub correlation: f64,
+}
+
+/// Measures [`Agreement`] of `m` against `c`, sampled at 3 Hz.
+pub fn agreement(m: &[f64], c: &[f64]) -> Agreement {
+    let n = m.len().min(c.len());
+    let (m, c) = (&m[..n], &c[..n]);
+    let half_pp = |v: &[f64]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                (l.min(*x), h.max(*x))
+            });
+        if n == 0 {
+            0.0
+        } else {
+            0.5 * (hi - lo)
+        }
+    };
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / n.max(1) as f64;
+    let diff: Vec<f64> = m.iter().zip(c).map(|(a, b)| a - b).collect();
+    let rms = (diff.iter().map(|d| d * d).sum::<f64>() / n.max(1) as f64).sqrt();
+    let (mm, mc) = (mean(m), mean(c));
+    // r(k) = Σ (m[i] − m̄)(c[i − k] − c̄): positive k, measured later.
+    let max_lag = (2.0 * SAMPLE_HZ) as i64;
+    let r = |k: i64| -> f64 {
+        (0..n as i64)
+            .filter(|i| (0..n as i64).contains(&(i - k)))
+            .map(|i| (m[i as usize] - mm) * (c[(i - k) as usize] - mc))
+            .sum()
+    };
+    let rs: Vec<f64> = (-max_lag - 1..=max_lag + 1).map(r).collect();
+    let best = (1..rs.len() - 1)
+        .max_by(|a, b| rs[*a].total_cmp(&rs[*b]))
+        .unwrap_or(1);
+    let (a, b, cc) = (rs[best - 1], rs[best], rs[best + 1]);
+    let curvature = a - 2.0 * b + cc;
+    let shift = if curvature < 0.0 {
+        (0.5 * (a - cc) / curvature).clamp(-0.5, 0.5)
+    } else {
+        0.0
+    };
+    let lag_samples = (best as i64 - max_lag - 1) as f64 + shift;
+    let ss = |v: &[f64], mean: f64| v.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
+    let norm = (ss(m, mm) * ss(c, mc)).sqrt();
+    let correlation = if norm > 0.0 { b / norm } else { 0.0 };
+    Agreement {
+        measured_amplitude: half_pp(m),
+        calculated_amplitude: half_pp(c),
+        rms_difference: rms,
+        mean_difference: mm - mc,
+        lag_s: lag_samples / SAMPLE_HZ,
+        correlation,
+    }
+}
+
+/// Significant figures for a caption: three, at least two decimals below 1.
+fn sig(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (2 - a.log10().floor() as i64).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// Below this normalised cross-correlation a caption gives no lag: the two
+/// series do not share a shape to align.
+const MIN_CORRELATION_FOR_LAG: f64 = 0.5;
+
+fn agreement_note(a: &Agreement, unit: &str) -> String {
+    let lag = if a.correlation >= MIN_CORRELATION_FOR_LAG {
+        format!(
+            "the measured lags the calculated by {:.2} s (cross-correlation peak {:.2})",
+            a.lag_s, a.correlation
+        )
+    } else {
+        format!(
+            "the two do not share a shape (cross-correlation at most {:.2}), so no lag is given",
+            a.correlation
+        )
+    };
+    format!(
+        "Measured over the window shown: amplitude (half peak-to-peak) {}{unit} measured against {}{unit} calculated; measured − calculated has rms {}{unit} and mean {}{unit}; {lag}.",
+        sig(a.measured_amplitude),
+        sig(a.calculated_amplitude),
+        sig(a.rms_difference),
+        sig(a.mean_difference),
+    )
+}
+
+/// Least-squares line y = a + b x: (a, b, rms of the residual).
+pub fn line_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len().min(y.len()).max(1) as f64;
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    let a = my - b * mx;
+    let rms = (x
+        .iter()
+        .zip(y)
+        .map(|(u, v)| (v - a - b * u).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    (a, b, rms)
 }
 
 /// The trial's conditions, for captions.
@@ -77,10 +242,22 @@ pub fn conditions(t: &TrialResult) -> String {
 
 fn window_note(t: &TrialResult) -> String {
     let last = t.x.last().copied().unwrap_or(0.0);
-    format!(
-        "{}-{} s of the {:.0} s record shown.",
-        WINDOW_S.0, WINDOW_S.1, last
-    )
+    let (a, b) = window(t);
+    let beats = match beat_period_s(t) {
+        Some(p) => format!(
+            " (arm {:.4} Hz measured by armfit, table {:.4} Hz found on the spectrum of frame 2: beat period {:.1} s, {:.1} periods shown)",
+            arm_hz_measured(t),
+            table_hz_measured(t),
+            p,
+            (b - a) / p
+        ),
+        None => format!(
+            " (arm {:.4} Hz and table {:.4} Hz coincide: no beat)",
+            arm_hz_measured(t),
+            table_hz_measured(t)
+        ),
+    };
+    format!("{a:.0}-{b:.0} s of the {last:.0} s record shown{beats}.")
 }
 
 /// Measured frame as triangles over the calculated one as a curve.
@@ -92,14 +269,49 @@ fn compare(
     what: &str,
     y_label: &str,
 ) -> FigureSpec {
-    let (xm, ym) = win(t, measured);
-    let (xc, yc) = win(t, calculated);
+    let m = win(t, measured);
+    let c = win(t, calculated);
+    compare_xy(
+        number,
+        t,
+        (m, &format!("frame {measured}")),
+        (c, &format!("frame {calculated}")),
+        what,
+        y_label,
+    )
+}
+
+type Xy = (Vec<f64>, Vec<f64>);
+
+/// [`compare`] with the measured and calculated series given, each with the
+/// name of what it is.
+fn compare_xy(
+    number: u32,
+    t: &TrialResult,
+    (measured, m_name): (Xy, &str),
+    (calculated, c_name): (Xy, &str),
+    what: &str,
+    y_label: &str,
+) -> FigureSpec {
+    let unit = y_label
+        .rsplit_once('(')
+        .and_then(|(_, u)| u.strip_suffix(')'))
+        .map(|u| u.replace("deg", "°"))
+        .unwrap_or_default();
+    // "0.87°" but "0.15 m/s²".
+    let unit = if unit.starts_with('°') {
+        unit
+    } else {
+        format!(" {unit}")
+    };
+    let a = agreement(&measured.1, &calculated.1);
     let figure = Figure::new(format!("Figure {number}"))
         .y_label(y_label)
-        .with_series(Series::line(format!("calculated (frame {calculated})"), xc, yc))
-        .with_series(Series::triangles(format!("measured (frame {measured})"), xm, ym))
+        .with_series(Series::line(format!("calculated ({c_name})"), calculated.0, calculated.1))
+        .with_series(Series::triangles(format!("measured ({m_name})"), measured.0, measured.1))
         .caption(format!(
-            "{what}: measured (triangles, frame {measured}) and calculated from the encoders (curve, frame {calculated}). {} {}",
+            "{what}: measured (triangles, {m_name}) and calculated from the encoders (curve, {c_name}). {} {} {}",
+            agreement_note(&a, &unit),
             conditions(t),
             window_note(t)
         ));
@@ -123,6 +335,64 @@ fn psd_series(s: &Spectrum, max_hz: f64) -> (Vec<f64>, Vec<f64>) {
         .filter(|(f, p)| **f <= max_hz && **f > 0.0 && **p > 0.0)
         .map(|(f, p)| (*f, *p))
         .unzip()
+}
+
+/// The combinations of arm (ω) and table (ν) frequency a peak is named by,
+/// as (name, arm multiple, table multiple).
+const COMBINATIONS: [(&str, f64, f64); 10] = [
+    ("ω", 1.0, 0.0),
+    ("ν", 0.0, 1.0),
+    ("ν−ω", -1.0, 1.0),
+    ("ω−ν", 1.0, -1.0),
+    ("ν+ω", 1.0, 1.0),
+    ("2ω", 2.0, 0.0),
+    ("2ν", 0.0, 2.0),
+    ("2ω−ν", 2.0, -1.0),
+    ("2ω+ν", 2.0, 1.0),
+    ("2ν−ω", -1.0, 2.0),
+];
+
+/// The combination of `arm_hz` and `table_hz` nearest `f_hz`, if within
+/// `tolerance_hz`.
+pub fn name_peak(f_hz: f64, arm_hz: f64, table_hz: f64, tolerance_hz: f64) -> Option<&'static str> {
+    COMBINATIONS
+        .iter()
+        .map(|(name, a, b)| (*name, (a * arm_hz + b * table_hz - f_hz).abs()))
+        .filter(|(_, d)| *d <= tolerance_hz)
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(name, _)| name)
+}
+
+/// Peaks found on a spectrum (within 3 decades of the largest, up to six,
+/// at least 4 bins apart), each named by the combination of the measured
+/// arm and table frequencies it falls on within two bins.
+pub fn named_peaks(s: &Spectrum, t: &TrialResult) -> Vec<(f64, f64, Option<&'static str>)> {
+    let (arm, table) = (arm_hz_measured(t), table_hz_measured(t));
+    let tol = 2.0 * s.resolution_hz();
+    s.peaks(1e-3, 6, 4)
+        .into_iter()
+        .filter(|p| p.frequency_hz <= 1.0)
+        .map(|p| {
+            (
+                p.frequency_hz,
+                p.psd,
+                name_peak(p.frequency_hz, arm, table, tol),
+            )
+        })
+        .collect()
+}
+
+fn peaks_note(peaks: &[(f64, f64, Option<&str>)]) -> String {
+    let mut sorted = peaks.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sorted
+        .iter()
+        .map(|(f, _, name)| match name {
+            Some(n) => format!("{f:.4} Hz ({n})"),
+            None => format!("{f:.4} Hz (unnamed)"),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn bound_of(t: &TrialResult) -> f64 {
@@ -243,7 +513,7 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
             .chain(t.frame(40))
             .fold(bound, |m, v| m.max(*v));
         fig.bars.push(DelayBar::new(
-            WINDOW_S.0 + 2.0,
+            window(t).0 + 2.0,
             ours,
             top * 1.06,
             format!("Eq. 13 delay {ours:.2} s (memo {memo:.2} s)"),
@@ -310,8 +580,9 @@ pub fn build_figure(
                     .log_y()
                     .with_series(Series::line("table angle φ (frame 2)", f, p))
                     .caption(format!(
-                        "Power spectrum (one-sided, Hann window) of the table-angle channel, frame 2, over the whole record: one sharp peak at the table drive, {:.3} Hz. {}",
-                        s.peak_frequency_hz(),
+                        "Power spectrum (one-sided, Hann window) of the table-angle channel, frame 2, over the whole record. Peaks found within three decades of the largest: {}; the table drive was set to {:.4} Hz. {}",
+                        peaks_note(&named_peaks(&s, t)),
+                        t.def.table_hz,
                         conditions(t)
                     )),
             }
@@ -356,10 +627,10 @@ pub fn build_figure(
                     .with_series(Series::line("measured lateral (frame 54)", fm, pm))
                     .with_series(Series::dashed("calculated lateral (frame 26)", fc, pc).with_color(GREY))
                     .caption(format!(
-                        "Power spectra of lateral acceleration, gyro package on the yawing table: peaks at the arm frequency ({:.3} Hz) and at the sum and difference of arm and table frequencies ({:.3} and {:.3} Hz). {}",
-                        t.def.arm_hz,
-                        t.def.arm_hz + t.def.table_hz,
-                        (t.def.table_hz - t.def.arm_hz).abs(),
+                        "Power spectra of lateral acceleration, gyro package on the yawing table, measured (solid, frame 54) and calculated (dashed, frame 26). Peaks found on the measured spectrum within three decades of the largest, named by the arm frequency ω = {:.4} Hz (armfit) and the table frequency ν = {:.4} Hz (spectrum of frame 2): {}. The memo: \"almost entirely the sum and difference frequencies, plus contributions from the primary frequencies due to the lesser terms\". {}",
+                        arm_hz_measured(t),
+                        table_hz_measured(t),
+                        peaks_note(&named_peaks(&sm, t)),
                         conditions(t)
                     )),
             }
@@ -404,14 +675,29 @@ pub fn build_figure(
             "Pitch, gyro package, pitching table (calculated: φ + γ)",
             "Pitch (deg)",
         ),
-        16 => compare(
-            number,
-            t,
-            52,
-            29,
-            "Roll, gyro package, pitching table",
-            "Roll (deg)",
-        ),
+        16 => {
+            let mut spec = compare(
+                number,
+                t,
+                52,
+                47,
+                "Roll, gyro package, pitching table (calculated: the incidental roll β through the pitch, β / cos(φ + γ), frame 47 = 17 / 7)",
+                "Roll (deg)",
+            );
+            let residual: Vec<f64> = t
+                .require(52)?
+                .iter()
+                .zip(t.require(47)?)
+                .map(|(m, c)| m - c)
+                .collect();
+            let (_, slope, rest) = line_fit(t.require(2)?, &residual);
+            let (_, _, all) = line_fit(&vec![0.0; residual.len()], &residual);
+            spec.figure.caption.push_str(&format!(
+                " Over the whole record measured − calculated has standard deviation {all:.3}°; regressed on the table pitch φ (frame 2) it follows {slope:.4}·φ, a {:.2} % pitch-to-roll coupling (the memo supposes 1 %, Fig. 17), and what is left has rms {rest:.3}°.",
+                slope.abs() * 100.0
+            ));
+            spec
+        }
         17 => {
             let mut f17 = compare(
                 number,
@@ -424,7 +710,10 @@ pub fn build_figure(
             let (x46, y46) = win(t, 46);
             f17.figure
                 .push_series(Series::dashed("φ/585 (frame 46)", x46, y46).with_color(GREY));
-            f17.figure.caption.push_str(" Dashed: φ/585 (frame 46), the memo's pitch-coupling overlay (1 % of pitch appearing as roll puts g·φ/585 into lateral).");
+            let (_, lateral_slope, lateral_rest) = line_fit(t.require(46)?, t.require(54)?);
+            let coupling = crate::rig::constants::sensors::GYRO_PITCH_TO_ROLL;
+            let divisor = 1.0 / (G * coupling * std::f64::consts::PI / 180.0);
+            f17.figure.caption.push_str(&format!(" Dashed: φ/585 (frame 46), the memo's pitch-coupling overlay, in m/s² with the table pitch φ in degrees: {:.0} % of pitch appearing as roll tilts g into lateral by g·{coupling}·φ·π/180 = φ/{divisor:.0} m/s² (g is inside the 585). Regressed on φ/585 over the whole record, the measured lateral (frame 54) has slope {lateral_slope:.3} (the lateral follows φ/{:.0}) and a residual rms of {lateral_rest:.4} m/s².", coupling * 100.0, 585.0 / lateral_slope));
             f17
         }
         // Figures 19 and 21: the Watson rate sensor, accelerations on the right.
@@ -434,12 +723,23 @@ pub fn build_figure(
             } else {
                 (34, "fore-aft (34)")
             };
-            let mut spec = compare(
+            let factor = WATSON_MEMO_SCALE_DEG_S_PER_V / WATSON_MAKER_SCALE_DEG_S_PER_V;
+            let measured = win_map(t, 51, |v| v * factor);
+            let mut spec = compare_xy(
                 number,
                 t,
-                51,
-                9,
-                "Watson angular rate against the rate from the table encoder",
+                (
+                    measured,
+                    &format!("frame 51 × {WATSON_MEMO_SCALE_DEG_S_PER_V}/{WATSON_MAKER_SCALE_DEG_S_PER_V}"),
+                ),
+                (win(t, 9), "frame 9"),
+                &format!(
+                    "Watson angular rate at the memo's {WATSON_MEMO_SCALE_DEG_S_PER_V} °/s/V (the example script reads it at the maker's {WATSON_MAKER_SCALE_DEG_S_PER_V} °/s/V; its regression on this trial finds {}) against the rate from the table encoder",
+                    t.summary
+                        .iter()
+                        .find(|(k, _)| k == "scale_deg_s_per_v")
+                        .map_or("no scale".to_string(), |(_, v)| format!("{v:.3} °/s/V"))
+                ),
                 "Rate (deg/s)",
             );
             let (xv, yv) = win_map(t, 30, |v| v - G);
@@ -476,9 +776,10 @@ pub fn build_figure(
                     .with_series(Series::line("measured rate (51), ×1000 below 0.132 Hz", fr, pr))
                     .with_series(Series::dashed("fore-aft acceleration (27)", fa, pa).on_right())
                     .caption(format!(
-                        "Power spectra of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo so that any response at the arm frequency, {:.3} Hz, would show) and of the fore-aft acceleration (dashed, right scale). The rate's main peak is the table drive at {:.3} Hz; compare its level near the arm frequency (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
-                        t.def.arm_hz,
-                        t.def.table_hz,
+                        "Power spectra of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo so that any response at the arm frequency ω = {:.4} Hz would show) and of the fore-aft acceleration (dashed, right scale). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. Compare the rate's level near ω (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
+                        arm_hz_measured(t),
+                        peaks_note(&named_peaks(&spectrum_of(t, 51)?, t)),
+                        peaks_note(&named_peaks(&sa, t)),
                         conditions(t)
                     )),
             }
@@ -518,4 +819,41 @@ pub fn build_figure(
         }
         _ => return Err(format!("paper: no builder for Figure {number}")),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn agreement_finds_a_known_lag_and_amplitudes() {
+        // A 0.16 Hz sine and the same delayed by 0.5 s (1.5 samples), scaled 0.9.
+        let w = 2.0 * std::f64::consts::PI * 0.16;
+        let t: Vec<f64> = (0..300).map(|i| i as f64 / SAMPLE_HZ).collect();
+        let c: Vec<f64> = t.iter().map(|t| 2.0 * (w * t).sin()).collect();
+        let m: Vec<f64> = t.iter().map(|t| 1.8 * (w * (t - 0.5)).sin()).collect();
+        let a = agreement(&m, &c);
+        assert!((a.lag_s - 0.5).abs() < 0.02, "{a:?}");
+        assert!((a.measured_amplitude - 1.8).abs() < 0.01, "{a:?}");
+        assert!((a.calculated_amplitude - 2.0).abs() < 0.01, "{a:?}");
+        assert!(a.correlation > 0.95, "{a:?}");
+    }
+
+    #[test]
+    fn peaks_are_named_by_the_nearest_combination() {
+        // Fig. 10's trial: ω = 0.1178, ν = 0.1332 Hz.
+        let (w, v) = (0.1178, 0.1332);
+        assert_eq!(name_peak(0.0154, w, v, 0.003), Some("ν−ω"));
+        assert_eq!(name_peak(0.2510, w, v, 0.003), Some("ν+ω"));
+        assert_eq!(name_peak(2.0 * w - v, w, v, 0.003), Some("2ω−ν"));
+        assert_eq!(name_peak(0.6, w, v, 0.003), None);
+    }
+
+    #[test]
+    fn line_fit_recovers_a_line() {
+        let x: Vec<f64> = (0..50).map(|i| i as f64 * 0.3).collect();
+        let y: Vec<f64> = x.iter().map(|x| 1.5 - 0.0105 * x).collect();
+        let (a, b, rms) = line_fit(&x, &y);
+        assert!((a - 1.5).abs() < 1e-12 && (b + 0.0105).abs() < 1e-12 && rms < 1e-12);
+    }
 }

@@ -176,7 +176,7 @@ impl TrialResult {
 
 /// Frames kept from every trial (cheap: 2048 points each).
 const KEPT_FRAMES: &[i64] = &[
-    1, 2, 6, 9, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 51, 52, 53, 54, 56,
+    1, 2, 6, 7, 9, 17, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 47, 51, 52, 53, 54, 56,
 ];
 
 /// Simulates, fits and analyses one trial.
