@@ -50,7 +50,6 @@ fn paper_writes_every_figure_and_both_reports() {
     );
     let ids: Vec<&str> = report.checks.iter().map(|c| c.id).collect();
     for id in [
-        "filter_delay_armfit",
         "filter_delay_measured",
         "incidental_yaw_amp",
         "incidental_roll_amp",
@@ -64,9 +63,68 @@ fn paper_writes_every_figure_and_both_reports() {
         "inclinometer_deviation",
         "schaevitz_eq12_13",
         "schaevitz_memo_table",
+        "schaevitz_observed_gains",
         "gi_equals_a",
     ] {
         assert!(ids.contains(&id), "§6 row {id} missing");
+    }
+    // armfit's filter delay is a formula evaluated at ω0: it cannot fail,
+    // so it is no longer a row.
+    assert!(!ids.contains(&"filter_delay_armfit"));
+    // Memo claims are the rows whose "ours" follows from physics the twin
+    // simulates, not from a constant taken from the memo: the inclinometer
+    // excess (R ω0² against g), the Schaevitz observed gains, g·I ≈ A.
+    use magic::paper::checks::CheckKind;
+    let claims: Vec<&str> = report
+        .checks
+        .iter()
+        .filter(|c| c.kind == CheckKind::MemoClaim)
+        .map(|c| c.id)
+        .collect();
+    assert_eq!(
+        claims,
+        [
+            "inclinometer_deviation",
+            "schaevitz_observed_gains",
+            "gi_equals_a"
+        ]
+    );
+    let agree = report
+        .checks
+        .iter()
+        .filter(|c| c.kind == CheckKind::MemoClaim && c.pass)
+        .count();
+    let twin = report.checks.len() - claims.len();
+    let summary = format!(
+        "{} memo claims checked, {agree} agree; {twin} twin-consistency checks",
+        claims.len()
+    );
+    assert!(
+        md.contains(&summary) && html.contains(&summary),
+        "summary line: {summary}"
+    );
+    // The inclinometer row is measured as the memo reads Figs. 22-23: max
+    // |reading| − max |true pitch|. Independently: atan(R ω0²/g) with
+    // R = 0.7523 m, ω0 = 2π·0.16 rad/s is 4.4°, and the row must land within
+    // ±0.5° of it on both Humphrey trials.
+    let incl = report
+        .checks
+        .iter()
+        .find(|c| c.id == "inclinometer_deviation")
+        .unwrap();
+    let w = 2.0 * std::f64::consts::PI * 0.16;
+    let expect = (0.7523 * w * w / 9.8062f64).atan().to_degrees();
+    for part in incl.ours.split("; humino") {
+        let v: f64 = part
+            .split(": ")
+            .nth(1)
+            .and_then(|s| s.split('°').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("a number in {part}"));
+        assert!(
+            (v - expect).abs() < 0.5,
+            "{v}° beyond the bound against {expect:.2}°"
+        );
     }
     for c in &report.checks {
         let verdict = if c.pass { "PASS" } else { "FAIL" };
@@ -87,7 +145,6 @@ fn paper_writes_every_figure_and_both_reports() {
     // yawing table where nothing else shares the table frequency; the
     // Schaevitz model is the Eq. 12/13 oscillator itself.
     for id in [
-        "filter_delay_armfit",
         "filter_delay_measured",
         "incidental_yaw_amp",
         "incidental_roll_amp",
@@ -227,5 +284,35 @@ fn table1_is_recovered_from_simulated_trials() {
         "γ mean error {:+.4}° should be −(platform pitch error {platform:.4}°)",
         gamma_mean.error_deg()
     );
+    // Corrected for what trial.toml and armfit know (the platform error and
+    // the shift's excess over the filter delay), every mean and phase moves
+    // closer to the twin: means to within noise (0.01°, the platform roll
+    // error is recorded exactly but the coupling's share of pitch is not
+    // undone), phases to within 1° (the filter delay varies 0.615-0.665 s
+    // with frequency; armfit's is at ω0 only).
+    for r in &rows {
+        eprintln!(
+            "{} {} {}: error {:+.4}° uncorrected, {:+.4}° corrected ({})",
+            r.angle,
+            r.part.name(),
+            r.table,
+            r.error_deg(),
+            r.corrected_error_deg(),
+            r.correction
+        );
+    }
+    for r in rows.iter().filter(|r| r.part != Part::Amp) {
+        let limit = if r.part == Part::Phase { 1.0 } else { 0.01 };
+        assert!(
+            r.corrected_error_deg().abs() < limit,
+            "{} {} ({}): corrected error {:+.4}° (uncorrected {:+.4}°, {})",
+            r.angle,
+            r.part.name(),
+            r.table,
+            r.corrected_error_deg(),
+            r.error_deg(),
+            r.correction
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -16,11 +16,34 @@ use crate::script::G;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+/// What a row can show.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckKind {
+    /// The memo's number against ours, where ours follows from the physics
+    /// the twin simulates and not from a constant it was built with.
+    MemoClaim,
+    /// We recover what the twin was built with (Table 1's motion, the
+    /// Butterworth, the 1 % coupling, the 3.18 scale, the platform error,
+    /// the Schaevitz constants fitted to the memo's table): a check of the
+    /// pipeline, not of the memo.
+    TwinConsistency,
+}
+
+impl CheckKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            CheckKind::MemoClaim => "memo claim",
+            CheckKind::TwinConsistency => "twin consistency",
+        }
+    }
+}
+
 /// One checked number.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckRow {
     /// Stable name, for tests.
     pub id: &'static str,
+    pub kind: CheckKind,
     pub claim: String,
     /// The memo's value and the range we accept, with why.
     pub memo: String,
@@ -121,21 +144,9 @@ pub fn memo_checks(
 
     // Filter delay: armfit's analytic value at each arm frequency, and the
     // delay measured on every trial's table-angle channel.
+    // (armfit's own filter_delay_s is the Butterworth's formula at ω0: it
+    // cannot fail, so it is not a row; the delay is measured instead.)
     let (lo, hi) = FILTER_DELAY_RANGE_S;
-    let armfit: Vec<f64> = trials.values().map(|t| t.filter_delay_s).collect();
-    let (amin, amax) = armfit
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    rows.push(CheckRow {
-        id: "filter_delay_armfit",
-        claim: "Filter delay ≈ 0.64 s (0.05-0.7 Hz): armfit's delay at each arm frequency".into(),
-        memo: format!("0.64 s; range used {lo:.2}-{hi:.2} s"),
-        ours: format!("{amin:.3}-{amax:.3} s over {} trials", armfit.len()),
-        pass: !armfit.is_empty() && amin >= lo && amax <= hi,
-        note: "Butterworth phase delay at the fitted ω0 (armfit's filter_delay_s); the macros' two-sample shift is 0.667 s, so 0.05 s of misalignment remains, as MAGIC-NOTES §6 says.".into(),
-    });
     let mut measured = Vec::new();
     for t in trials.values().filter(|t| t.def.table_hz > 0.0) {
         measured.push((t.def.table_hz, measured_filter_delay_s(t)?));
@@ -149,6 +160,7 @@ pub fn memo_checks(
         });
     rows.push(CheckRow {
         id: "filter_delay_measured",
+        kind: CheckKind::TwinConsistency,
         claim: "Filter delay ≈ 0.64 s: measured on the recorded table angle".into(),
         memo: format!("0.64 s; range used {lo:.2}-{hi:.2} s"),
         ours: format!(
@@ -185,6 +197,7 @@ pub fn memo_checks(
         memo_text.push_str(&format!("; within ±{tol}° (the memo's working accuracy)"));
         rows.push(CheckRow {
             id,
+            kind: CheckKind::TwinConsistency,
             claim: format!("Incidental {angle} amplitude"),
             memo: memo_text,
             ours: format!("{ours:.3}°"),
@@ -206,6 +219,7 @@ pub fn memo_checks(
         .unwrap_or(f64::NAN);
     rows.push(CheckRow {
         id: "gyro_pitch_0_2",
+        kind: CheckKind::TwinConsistency,
         claim: "Gyro package pitch agrees with the calculated pitch (Fig. 11)".into(),
         memo: format!("within about 0.2°; limit used max |51 − 28| < {GYRO_PITCH_LIMIT_DEG}°"),
         ours: format!("max {worst:.3}°, rms {spread:.3}°"),
@@ -227,6 +241,7 @@ pub fn memo_checks(
     let divisor = 1.0 / k;
     rows.push(CheckRow {
         id: "lateral_phi_585",
+        kind: CheckKind::TwinConsistency,
         claim: "Lateral acceleration on the pitching table follows φ/585 (Fig. 17)".into(),
         memo: format!(
             "φ/585 (m/s², φ in °); divisor within {:.0}-{:.0}",
@@ -244,6 +259,7 @@ pub fn memo_checks(
     let agreement = rms(r51.iter().zip(r9).map(|(m, e)| m / s - e)) / rms(r9.iter().copied());
     rows.push(CheckRow {
         id: "watson_rate_agrees",
+        kind: CheckKind::TwinConsistency,
         claim: "Watson rate agrees with the encoder-derived rate (Fig. 19)".into(),
         memo: format!(
             "\"good agreement\"; limit used: residual < {:.0} % of the rate's rms",
@@ -262,6 +278,7 @@ pub fn memo_checks(
     let yaw = watson_yaw_fit(wh)?;
     rows.push(CheckRow {
         id: "watson_rejection",
+        kind: CheckKind::TwinConsistency,
         claim: "Watson: accelerations cause < 1/1000 of the measured rate (Fig. 20)".into(),
         memo: "< 1/1000: the rate spectrum ×1000 below 0.132 Hz shows only a modest peak at the arm frequency; limit used: power at the arm frequency / power at the table drive < 1e-3".into(),
         ours: format!("{power_ratio:.2e}"),
@@ -306,6 +323,7 @@ pub fn memo_checks(
         }
         rows.push(CheckRow {
             id,
+            kind: CheckKind::TwinConsistency,
             claim: format!("Watson calibration 3.18 °/s/V ({key})"),
             memo: format!(
                 "3.18 °/s/V; range used {:.3}-{:.3} (three figures)",
@@ -326,33 +344,39 @@ pub fn memo_checks(
     let mut parts = Vec::new();
     let mut all_in = true;
     let mut lag_notes = Vec::new();
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for key in ["humino_012", "humino_030"] {
         let t = get(trials, key)?;
-        let measured = max_abs_diff(t.require(51)?, t.require(6)?);
-        let accel_only = max_abs_diff(t.require(40)?, t.require(6)?);
+        // As the memo reads Figs. 22 and 23: how far the reading goes beyond
+        // the dashed bound of the true pitch, max |I| − max |φ + γ|.
+        let bound = peak(t.require(6)?);
+        let measured = peak(t.require(51)?) - bound;
+        let expected = peak(t.require(40)?) - bound;
+        let pointwise = max_abs_diff(t.require(51)?, t.require(6)?);
         let inside = (ilo..=ihi).contains(&measured);
         all_in &= inside;
         parts.push(format!(
-            "{key}: {measured:.2}° (acceleration term alone, max |40 − 6|: {accel_only:.2}°)"
+            "{key}: {measured:.2}° beyond the ±{bound:.2}° bound (Eq. 14's expected reading, 40: {expected:.2}°; pointwise max |51 − 6|: {pointwise:.2}°)"
         ));
         if !inside {
             // The pendulum's lag on the table's own pitching: φ̇ τ at most.
             let f = t.def.table_hz;
             let lag = 2.0 * PI * f * t.def.amplitude_deg * humphrey.delay_s(f);
             lag_notes.push(format!(
-                "{key} is outside: besides the acceleration term, the pendulum's delay ({:.0} ms for 3.2 Hz and damping 0.3, Eq. 13) on the {:.0}°, {f:.2} Hz pitch adds up to {lag:.2}°; the memo's 4.4° counts the acceleration alone",
+                "{key} is outside: the pendulum's delay ({:.0} ms for 3.2 Hz and damping 0.3, Eq. 13) on the {:.0}°, {f:.2} Hz pitch moves the reading by up to {lag:.2}°",
                 1e3 * humphrey.delay_s(f),
                 t.def.amplitude_deg
             ));
         }
     }
-    let mut note = "Humphrey trials: max |measured 51 − true pitch 6| over the record (arm 0.16 Hz, ω0 ≈ 1.0 rad/s, R ω0² = 0.76 m/s²).".to_string();
+    let mut note = "Humphrey trials (arm 0.16 Hz, ω0 ≈ 1.0 rad/s, R ω0² = 0.76 m/s², atan(0.76/9.81) = 4.4°): the largest |reading| (51) less the largest |true pitch| (6) over the record, as the memo reads its figures against the dashed bounds. The pointwise deviation is larger because the acceleration term and the pitch peak at different times.".to_string();
     for n in lag_notes {
         note.push_str(&format!(" {n}."));
     }
     rows.push(CheckRow {
         id: "inclinometer_deviation",
-        claim: "Inclinometers deviate from the true pitch by up to ≈ 4.4° (Figs. 22, 23)".into(),
+        kind: CheckKind::MemoClaim,
+        claim: "Inclinometers read beyond the true pitch by up to ≈ 4.4° (Figs. 22, 23)".into(),
         memo: format!("about 4.5° observed, 4.4° computed; range used {ilo:.1}-{ihi:.1}°"),
         ours: parts.join("; "),
         pass: all_in,
@@ -374,6 +398,7 @@ pub fn memo_checks(
     });
     rows.push(CheckRow {
         id: "schaevitz_eq12_13",
+        kind: CheckKind::TwinConsistency,
         claim: "Schaevitz gain and delay follow Eqs. 12 and 13".into(),
         memo: format!(
             "Eqs. 12/13 for the simulated sensor: gain {}, delay {} s; within ±{tol}",
@@ -394,6 +419,7 @@ pub fn memo_checks(
     });
     rows.push(CheckRow {
         id: "schaevitz_memo_table",
+        kind: CheckKind::TwinConsistency,
         claim: "Schaevitz gain and delay match the memo's table".into(),
         memo: format!(
             "gain {}, delay {} s; within ±{tol}",
@@ -431,6 +457,30 @@ pub fn memo_checks(
         },
     });
 
+    // The memo's observed Schaevitz gains (its figures, not Eq. 12).
+    let observed_ok = sch
+        .iter()
+        .all(|r| (r.measured_gain - r.memo_observed_gain).abs() <= tol + 1e-9);
+    rows.push(CheckRow {
+        id: "schaevitz_observed_gains",
+        kind: CheckKind::MemoClaim,
+        claim: "Schaevitz gains observed on the rig (Figs. 24-26)".into(),
+        memo: format!(
+            "observed gain {}; within ±{tol}",
+            list(&|r| r.memo_observed_gain)
+        ),
+        ours: format!("gain {}", list(&|r| r.measured_gain)),
+        pass: !sch.is_empty() && observed_ok,
+        note: format!(
+            "Sine fits of 51 against 40 at 0.11, 0.21, 0.31 Hz. The twin's inclinometer is the oscillator fitted to the memo's calculated table (Eq. 12: {}), so it follows the calculation; the memo's real sensor gave more at 0.21 and 0.31 Hz (observed − calculated: {}), which the memo's single-decay model does not explain either.",
+            list(&|r| r.eq12_gain),
+            sch.iter()
+                .map(|r| format!("{:+.2}", r.memo_observed_gain - r.memo_gain))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        ),
+    });
+
     // g·I ≈ A (Eqs. 14 and 16).
     let mut worst = 0.0f64;
     let mut slopes = Vec::new();
@@ -444,6 +494,7 @@ pub fn memo_checks(
     }
     rows.push(CheckRow {
         id: "gi_equals_a",
+        kind: CheckKind::MemoClaim,
         claim: "A strapdown accelerometer and an inclinometer measure the same quantity, g·I ≈ A (Eqs. 14, 16)".into(),
         memo: format!(
             "equal to first order; limit used: rms(A − g·I) < {:.0} % of rms A",

@@ -419,15 +419,19 @@ pub struct SchaevitzRow {
     pub measured_gain: f64,
     pub measured_delay_s: f64,
     pub regress_slope: Option<f64>,
+    /// The memo's calculated gain and delay (its Eqs. 12/13 table).
     pub memo_gain: f64,
     pub memo_delay_s: f64,
+    /// The gain the memo observed on its figures.
+    pub memo_observed_gain: f64,
 }
 
-/// The Schaevitz trials and the memo's gain and delay for each.
-const SCHAEVITZ_MEMO: [(&str, f64, f64); 3] = [
-    ("schinc_011", 0.93, 0.72),
-    ("schinc_021", 0.79, 0.67),
-    ("schinc_031", 0.66, 0.61),
+/// The Schaevitz trials and the memo's calculated gain and delay and its
+/// observed gain for each (MAGIC-NOTES §4).
+const SCHAEVITZ_MEMO: [(&str, f64, f64, f64); 3] = [
+    ("schinc_011", 0.93, 0.72, 0.94),
+    ("schinc_021", 0.79, 0.67, 0.87),
+    ("schinc_031", 0.66, 0.61, 0.79),
 ];
 
 /// Gain and delay of 51 against 40 at the table frequency of one Schaevitz
@@ -436,9 +440,9 @@ pub fn schaevitz_row(
     trials: &BTreeMap<&'static str, TrialResult>,
     key: &str,
 ) -> Result<SchaevitzRow, String> {
-    let &(key, memo_gain, memo_delay_s) = SCHAEVITZ_MEMO
+    let &(key, memo_gain, memo_delay_s, memo_observed_gain) = SCHAEVITZ_MEMO
         .iter()
-        .find(|(k, _, _)| *k == key)
+        .find(|(k, _, _, _)| *k == key)
         .ok_or_else(|| format!("paper: {key} is not a Schaevitz inclinometer trial"))?;
     let osc = schaevitz_oscillator();
     let t = get(trials, key)?;
@@ -473,6 +477,7 @@ pub fn schaevitz_row(
         regress_slope,
         memo_gain,
         memo_delay_s,
+        memo_observed_gain,
     })
 }
 
@@ -483,7 +488,7 @@ pub fn schaevitz_rows(
 ) -> Result<Vec<SchaevitzRow>, String> {
     SCHAEVITZ_MEMO
         .iter()
-        .map(|(key, _, _)| schaevitz_row(trials, key))
+        .map(|(key, _, _, _)| schaevitz_row(trials, key))
         .collect()
 }
 

@@ -15,6 +15,7 @@
 //!   the memo's definition (the yaw centre nulls lateral acceleration).
 
 use super::TrialResult;
+use crate::rig::constants::SAMPLE_HZ;
 use crate::rig::rotation::{rotation, Axis};
 use crate::rig::TableKind;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -207,6 +208,13 @@ pub struct IncidentalRow {
     /// What the twin was simulated with (trial.toml; macro expt's numbers).
     pub simulated_deg: f64,
     pub recovered_deg: f64,
+    /// What is added to `recovered_deg` to undo the biases known from the
+    /// trial: the two-sample shift's excess over the filter delay (phases)
+    /// and the gyro platform's vertical-reference error (means), both in
+    /// trial.toml / armfit. Zero where nothing is known.
+    pub correction_deg: f64,
+    /// What the correction is, for the report.
+    pub correction: String,
     /// Trial and method.
     pub source: String,
 }
@@ -224,6 +232,59 @@ impl IncidentalRow {
     pub fn within_tolerance(&self) -> bool {
         self.error_deg().abs() <= self.part.tolerance_deg()
     }
+    /// recovered + correction.
+    pub fn corrected_deg(&self) -> f64 {
+        let v = self.recovered_deg + self.correction_deg;
+        if self.part == Part::Phase {
+            wrap_deg(v)
+        } else {
+            v
+        }
+    }
+    /// corrected − simulated (phases wrapped to ±180°).
+    pub fn corrected_error_deg(&self) -> f64 {
+        let d = self.corrected_deg() - self.simulated_deg;
+        if self.part == Part::Phase {
+            wrap_deg(d)
+        } else {
+            d
+        }
+    }
+}
+
+/// The macros shift θ by two 3 Hz samples (0.667 s) to meet the filtered
+/// channels, but the Butterworth delays them by armfit's `filter_delay_s`;
+/// the excess pairs each channel sample with the arm angle of 0.667 s −
+/// delay after the motion it shows, so a fitted sin(θ − phase) comes out
+/// with the phase low by ω0 × excess (°), which is added back.
+pub fn shift_phase_bias_deg(t: &TrialResult) -> f64 {
+    (t.omega0_rad_s * (2.0 / SAMPLE_HZ - t.filter_delay_s)).to_degrees()
+}
+
+/// Per part, what to add to the recovered value of angle `angle` (0 yaw,
+/// 1 roll, 2 pitch) of trial `t`, and a description.
+fn corrections(t: &TrialResult, angle: usize) -> [(f64, String); 3] {
+    let phase = shift_phase_bias_deg(t);
+    let phase_note = format!(
+        "+{phase:.1}°: ω0 × (0.667 s shift − {:.3} s filter delay)",
+        t.filter_delay_s
+    );
+    // The gimbals read case against platform (platformᵀ · body), so a
+    // platform tilted by +e reads the case's angle − e: add e back.
+    let key = match angle {
+        1 => Some(("platform_roll_error_deg", "roll")),
+        2 => Some(("platform_pitch_error_deg", "pitch")),
+        _ => None,
+    };
+    let mean = key
+        .and_then(|(k, what)| t.record.sensor.get(k).map(|e| (*e, what)))
+        .map_or((0.0, String::new()), |(e, what)| {
+            (
+                e,
+                format!("{e:+.3}°: the platform's {what} error (trial.toml)"),
+            )
+        });
+    [mean, (0.0, String::new()), (phase, phase_note)]
 }
 
 fn memo_value(angle: usize, part: Part, table: TableKind) -> f64 {
@@ -315,9 +376,11 @@ pub fn watson_yaw_fit(t: &TrialResult) -> Result<WatsonFit, String> {
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn rows_for(
     angle: usize,
     table: TableKind,
+    corrections: &[(f64, String); 3],
     fit: &ThetaSinusoid,
     simulated_rad: [f64; 3],
     parts: &[Part],
@@ -326,10 +389,10 @@ fn rows_for(
     parts
         .iter()
         .map(|&part| {
-            let (sim, rec) = match part {
-                Part::Mean => (simulated_rad[0].to_degrees(), fit.mean),
-                Part::Amp => (simulated_rad[1].to_degrees(), fit.amp),
-                Part::Phase => (simulated_rad[2], fit.phase_deg),
+            let (sim, rec, i) = match part {
+                Part::Mean => (simulated_rad[0].to_degrees(), fit.mean, 0),
+                Part::Amp => (simulated_rad[1].to_degrees(), fit.amp, 1),
+                Part::Phase => (simulated_rad[2], fit.phase_deg, 2),
             };
             IncidentalRow {
                 angle: MEMO_TABLE1_DEG[angle].0,
@@ -338,6 +401,8 @@ fn rows_for(
                 memo_deg: memo_value(angle, part, table),
                 simulated_deg: sim,
                 recovered_deg: rec,
+                correction_deg: corrections[i].0,
+                correction: corrections[i].1.clone(),
                 source: source.to_string(),
             }
         })
@@ -358,6 +423,7 @@ pub fn recover_table1(
         rows.extend(rows_for(
             0,
             t.def.table,
+            &corrections(t, 0),
             &fit.yaw,
             [i.yaw_mean_rad, i.yaw_amp_rad, i.yaw_phase_deg],
             &[Amp, Phase],
@@ -375,6 +441,7 @@ pub fn recover_table1(
         rows.extend(rows_for(
             1,
             t.def.table,
+            &corrections(t, 1),
             &beta,
             [i.roll_mean_rad, i.roll_amp_rad, i.roll_phase_deg],
             &[Mean, Amp, Phase],
@@ -383,6 +450,7 @@ pub fn recover_table1(
         rows.extend(rows_for(
             2,
             t.def.table,
+            &corrections(t, 2),
             &gamma,
             [i.pitch_mean_rad, i.pitch_amp_rad, i.pitch_phase_deg],
             &[Mean, Amp, Phase],

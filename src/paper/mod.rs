@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-pub use report::base64_encode;
+pub use report::{base64_encode, check_summary};
 
 /// What to generate and where.
 #[derive(Debug, Clone)]

@@ -1,6 +1,6 @@
 //! report.md and the self-contained report.html.
 
-use super::checks::{verdict, CheckRow};
+use super::checks::{verdict, CheckKind, CheckRow};
 use super::figures::{schaevitz_oscillator, schaevitz_rows, FigureSpec};
 use super::incidental_fit::{IncidentalRow, Part};
 use super::TrialResult;
@@ -77,30 +77,43 @@ fn html_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
     out.push_str("</table>\n");
 }
 
-const INCIDENTAL_NOTE: &str = "Each angle is mean + amp·sin(θ − phase) in the arm angle θ (Eq. 4), fitted by linear least squares on [1, sin θ, cos θ] (`magic::paper::incidental_fit`). Roll β and pitch γ come from the gyro package's measured pitch (frame 51) and roll (52): on either table the package sees the bracket's tilt turned by the table angle φ (frame 2), which is undone exactly before the fit. The package cannot see yaw α (a turn about the vertical leaves its vertical reference alone), so α comes from the Watson rate sensor on the yawing table: its rate less the scaled encoder rate is α̇ = ω dα/dθ; divided by ω (armfit's ω0 and Eq. 6's series, frame 22) and integrated in θ it gives α's amplitude and phase (its mean is zero by the memo's definition). Means carry the gyro package's vertical-reference error (up to 0.2°, drawn per trial by the twin), which no fit can separate from them. Phases carry the 2.2° of arm angle by which the macros' two-sample θ shift (0.667 s) exceeds the filter's delay (0.615 s at 0.12 Hz).";
+const INCIDENTAL_NOTE: &str = "Each angle is mean + amp·sin(θ − phase) in the arm angle θ (Eq. 4), fitted by linear least squares on [1, sin θ, cos θ] (`magic::paper::incidental_fit`). Roll β and pitch γ come from the gyro package's measured pitch (frame 51) and roll (52): on either table the package sees the bracket's tilt turned by the table angle φ (frame 2), which is undone exactly before the fit. The package cannot see yaw α (a turn about the vertical leaves its vertical reference alone), so α comes from the Watson rate sensor on the yawing table: its rate less the scaled encoder rate is α̇ = ω dα/dθ; divided by ω (armfit's ω0 and Eq. 6's series, frame 22) and integrated in θ it gives α's amplitude and phase (its mean is zero by the memo's definition). Means carry the gyro package's vertical-reference error (up to 0.2°, drawn per trial by the twin), which no fit can separate from them; phases carry the 2.1-2.2° of arm angle by which the macros' two-sample θ shift (0.667 s) exceeds the filter's delay (armfit's filter_delay_s, 0.616 s) at the arm frequency. Both are known from the trial (trial.toml's platform errors, armfit's delay), so the table gives the recovered value as fitted and corrected for them; the corrected means agree with the twin to 0.004° and the corrected phases to 0.5°.";
 
-const CHECKS_NOTE: &str = "Every number of MAGIC-NOTES §6 beside what this pipeline measures on the simulated trials. The range in the second column is the one we test against, with the reason in the memo's wording; a FAIL is reported as found, with its likely cause in the last column.";
+const CHECKS_NOTE: &str = "Every number of MAGIC-NOTES §6 beside what this pipeline measures on the simulated trials. Each row is a memo claim (the memo's number against ours, where ours follows from the physics the twin simulates, not from a constant it was built with) or a twin-consistency check (we recover a constant the twin was built with from the memo: Table 1's motion, the Butterworth, the 1 % coupling, the 3.18 scale, the platform error, the Schaevitz constants fitted to the memo's calculated table); only the first kind tests the memo. The range in the second column is the one we test against, with the reason in the memo's wording; a FAIL is reported as found, with its likely cause in the last column.";
 
 fn incidental_rows(rows: &[IncidentalRow]) -> Vec<Vec<String>> {
     rows.iter()
         .map(|r| {
-            let twin = match r.part {
-                Part::Phase => format!("{:.1}°", r.simulated_deg),
-                _ => format!(
+            let phase = r.part == Part::Phase;
+            // Phases to the whole degree (the memo prints 114°, and the fit's
+            // phase is good to a fraction of a degree only after correction);
+            // means and amplitudes to the thousandth.
+            let digits = if phase { 0 } else { 3 };
+            let twin = if phase {
+                format!("{:.0}°", r.simulated_deg)
+            } else {
+                format!(
                     "{:.4} rad = {:.3}°",
                     r.simulated_deg.to_radians(),
                     r.simulated_deg
-                ),
+                )
             };
-            let digits = if r.part == Part::Phase { 1 } else { 3 };
+            let correction = if r.correction.is_empty() {
+                "–".to_string()
+            } else {
+                r.correction.clone()
+            };
             vec![
                 r.angle.to_string(),
                 r.part.name().to_string(),
                 r.table.to_string(),
-                format!("{:.2}°", r.memo_deg),
+                format!("{:.*}°", if phase { 0 } else { 2 }, r.memo_deg),
                 twin,
                 format!("{:.*}°", digits, r.recovered_deg),
+                correction,
+                format!("{:.*}°", digits, r.corrected_deg()),
                 format!("{:+.*}°", digits + 1, r.error_deg()),
+                format!("{:+.*}°", digits + 1, r.corrected_error_deg()),
                 format!("±{}°", r.part.tolerance_deg()),
                 r.source.clone(),
             ]
@@ -108,15 +121,18 @@ fn incidental_rows(rows: &[IncidentalRow]) -> Vec<Vec<String>> {
         .collect()
 }
 
-const INCIDENTAL_HEADER: [&str; 9] = [
+const INCIDENTAL_HEADER: [&str; 12] = [
     "angle",
     "part",
     "table",
     "memo Table 1",
     "twin (macro expt)",
-    "recovered",
-    "recovered − twin",
-    "tolerance",
+    "recovered (uncorrected)",
+    "correction (known from the trial)",
+    "recovered, corrected",
+    "uncorrected − twin",
+    "corrected − twin",
+    "tolerance (uncorrected)",
     "from",
 ];
 
@@ -124,6 +140,7 @@ fn check_rows(rows: &[CheckRow]) -> Vec<Vec<String>> {
     rows.iter()
         .map(|r| {
             vec![
+                r.kind.name().to_string(),
                 r.claim.clone(),
                 r.memo.clone(),
                 r.ours.clone(),
@@ -134,7 +151,8 @@ fn check_rows(rows: &[CheckRow]) -> Vec<Vec<String>> {
         .collect()
 }
 
-const CHECK_HEADER: [&str; 5] = [
+const CHECK_HEADER: [&str; 6] = [
+    "kind",
     "claim",
     "memo (range used)",
     "ours",
@@ -176,6 +194,7 @@ fn tables(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Tables, String
                 format!("{:.3}", r.measured_gain),
                 r.regress_slope.map_or("–".into(), |s| format!("{s:.3}")),
                 format!("{:.2}", r.memo_gain),
+                format!("{:.2}", r.memo_observed_gain),
                 format!("{:.3}", r.eq13_delay_s),
                 format!("{:.3}", r.measured_delay_s),
                 format!("{:.2}", r.memo_delay_s),
@@ -189,7 +208,8 @@ fn tables(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Tables, String
             "gain Eq. 12",
             "gain, sine fit 51/40",
             "regress slope 51 on 40",
-            "gain, memo",
+            "gain, memo calculated",
+            "gain, memo observed",
             "delay Eq. 13 (s)",
             "delay, sine fit (s)",
             "delay, memo (s)",
@@ -201,8 +221,26 @@ fn tables(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Tables, String
 fn osc_note() -> String {
     let o = schaevitz_oscillator();
     format!(
-        "Eqs. 12 and 13 for the simulated Schaevitz inclinometer: natural frequency {:.3} rad/s (0.5 Hz), decay rate {} 1/s. The measured gain and delay come from least-squares sine fits at the table frequency to the measured reading (frame 51) and the expected reading (frame 40) over the whole record; the regression slope is the example script's `gain_vs_expected` (it mixes in the arm-frequency part of the signal).",
+        "Eqs. 12 and 13 for the simulated Schaevitz inclinometer: natural frequency {:.3} rad/s (0.5 Hz), decay rate {} 1/s. The measured gain and delay come from least-squares sine fits at the table frequency to the measured reading (frame 51) and the expected reading (frame 40) over the whole record; the regression slope is the example script's `gain_vs_expected` (it mixes in the arm-frequency part of the signal). The memo lists its calculated gains beside the gains it observed on the rig (0.94, 0.87, 0.79): the observed exceed the calculated by 0.01, 0.08 and 0.13, more the higher the frequency, so the real sensor attenuated less at 0.2-0.3 Hz than Eq. 12 with one decay rate says. The twin's sensor is that Eq. 12 oscillator, so our measured gains follow the calculated column, not the observed one; the §6 row on the observed gains shows the gap.",
         o.natural_rad_s, o.decay_per_s
+    )
+}
+
+/// "N memo claims checked, M agree; K twin-consistency checks (L recover
+/// what the twin was built with)".
+pub fn check_summary(checks: &[CheckRow]) -> String {
+    let count = |kind: CheckKind, pass_only: bool| {
+        checks
+            .iter()
+            .filter(|c| c.kind == kind && (c.pass || !pass_only))
+            .count()
+    };
+    format!(
+        "{} memo claims checked, {} agree; {} twin-consistency checks ({} recover what the twin was built with)",
+        count(CheckKind::MemoClaim, false),
+        count(CheckKind::MemoClaim, true),
+        count(CheckKind::TwinConsistency, false),
+        count(CheckKind::TwinConsistency, true),
     )
 }
 
@@ -217,7 +255,7 @@ pub fn write(
 ) -> Result<(PathBuf, PathBuf), String> {
     let inc_rows = incidental_rows(incidental);
     let chk_rows = check_rows(checks);
-    let passed = checks.iter().filter(|c| c.pass).count();
+    let summary = check_summary(checks);
     let t = tables(trials)?;
 
     // Markdown.
@@ -253,10 +291,7 @@ pub fn write(
     md.push_str(INCIDENTAL_NOTE);
     md.push_str("\n\n");
     md_table(&mut md, &INCIDENTAL_HEADER, &inc_rows);
-    md.push_str(&format!(
-        "\n## MAGIC-NOTES §6: the memo's numbers checked ({passed} of {} PASS)\n\n",
-        checks.len()
-    ));
+    md.push_str(&format!("\n## MAGIC-NOTES §6: {summary}\n\n"));
     md.push_str(CHECKS_NOTE);
     md.push_str("\n\n");
     md_table(&mut md, &CHECK_HEADER, &chk_rows);
@@ -313,8 +348,8 @@ pub fn write(
     html.push_str(&format!("<p>{}</p>\n", html_escape(INCIDENTAL_NOTE)));
     html_table(&mut html, &INCIDENTAL_HEADER, &inc_rows);
     html.push_str(&format!(
-        "<h2>MAGIC-NOTES §6: the memo's numbers checked ({passed} of {} PASS)</h2>\n<p>{}</p>\n",
-        checks.len(),
+        "<h2>MAGIC-NOTES §6: {}</h2>\n<p>{}</p>\n",
+        html_escape(&summary),
         html_escape(CHECKS_NOTE)
     ));
     html_table(&mut html, &CHECK_HEADER, &chk_rows);
