@@ -361,3 +361,40 @@ fn fig10_caption_names_measured_peaks() {
     );
     assert!(!f.caption.contains("Hz (ω)"), "{}", f.caption);
 }
+
+/// No drawn pixel of a series lies outside the plotting rectangle (the
+/// clipping fault: spectra drew segments below the x axis, Figs. 5 and 20).
+/// Each series is recoloured to a colour nothing else uses; every pixel of
+/// that colour above the footer (whose legend shows the colour on purpose)
+/// must fall inside the rectangle plotters reports for the plotting area.
+#[test]
+fn no_series_pixel_lies_outside_the_plot_area() {
+    use magic::plot::Rgb;
+    for number in [5, 10, 19, 20, 24] {
+        let mut f = figure(number, None);
+        for s in &mut f.series {
+            s.color = Rgb(255, 0, 0);
+        }
+        let (pixels, layout) = f.render_rgb_with_layout().unwrap();
+        let width = f.width as i32;
+        let mut outside = Vec::new();
+        for y in 0..layout.footer_top {
+            for x in 0..width {
+                let i = 3 * (y * width + x) as usize;
+                let (r, g, b) = (pixels[i], pixels[i + 1], pixels[i + 2]);
+                let reddish = r > 150 && g < 100 && b < 100;
+                if reddish && !(layout.plot_x.contains(&x) && layout.plot_y.contains(&y)) {
+                    outside.push((x, y));
+                }
+            }
+        }
+        assert!(
+            outside.is_empty(),
+            "Figure {number}: {} series pixels outside the plot area {:?} x {:?}, e.g. {:?}",
+            outside.len(),
+            layout.plot_x,
+            layout.plot_y,
+            &outside[..outside.len().min(8)]
+        );
+    }
+}

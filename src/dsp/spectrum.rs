@@ -209,6 +209,45 @@ pub fn power_spectrum(
     })
 }
 
+/// Welch's averaged PSD: `samples` cut into segments of `segment_len`
+/// overlapping by `overlap` samples, each mean-removed, windowed and
+/// transformed as in [`power_spectrum`], and the one-sided PSDs averaged.
+/// Averaging K segments cuts the scatter of each bin by about √K at the
+/// cost of a resolution of 1/(segment_len dt). A record shorter than one
+/// segment is one segment.
+pub fn welch_spectrum(
+    samples: &[f64],
+    dt_s: f64,
+    window: Window,
+    segment_len: usize,
+    overlap: usize,
+) -> Result<Spectrum, SpectrumError> {
+    let n = samples.len();
+    let seg = segment_len.min(n).max(2);
+    if overlap >= seg {
+        return Err(SpectrumError::BadParameter {
+            what: "overlap (must be below the segment length)",
+            value: overlap as f64,
+        });
+    }
+    let step = seg - overlap;
+    let mut total: Option<Spectrum> = None;
+    let mut count = 0usize;
+    let mut start = 0;
+    while start + seg <= n.max(seg) {
+        let part = power_spectrum(&samples[start..(start + seg).min(n)], dt_s, window)?;
+        match &mut total {
+            None => total = Some(part),
+            Some(t) => t.psd.iter_mut().zip(&part.psd).for_each(|(a, b)| *a += b),
+        }
+        count += 1;
+        start += step;
+    }
+    let mut t = total.ok_or(SpectrumError::TooFewSamples { found: n })?;
+    t.psd.iter_mut().for_each(|p| *p /= count as f64);
+    Ok(t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -321,5 +360,54 @@ mod tests {
         // Power ratio (1/0.3)² = 11.1, within the scalloping of a Hann bin.
         let ratio = peaks[0].psd / peaks[1].psd;
         assert!((ratio / 11.11 - 1.0).abs() < 0.5, "{ratio}");
+    }
+
+    #[test]
+    fn welch_keeps_the_power_and_steadies_the_noise() {
+        // A sine of rms 1/√2 plus deterministic pseudo-noise: Welch's
+        // average keeps ∫PSD ≈ the mean square and its floor scatters less
+        // than one periodogram's (each bin of which is χ² with 2 degrees of
+        // freedom: relative spread about 1).
+        let n = 2048;
+        let mut state = 12345u64;
+        let mut noise = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let x: Vec<f64> = sine(n, 0.2, 1.0, 0.0).iter().map(|v| v + noise()).collect();
+        let mean_square = {
+            let m = x.iter().sum::<f64>() / n as f64;
+            x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n as f64
+        };
+        let w = welch_spectrum(&x, DT_S, Window::Hann, 512, 256).unwrap();
+        assert_eq!(w.psd.len(), 257);
+        assert!(
+            (w.total_power() / mean_square - 1.0).abs() < 0.1,
+            "{}",
+            w.total_power()
+        );
+        assert!((w.peak_frequency_hz() - 0.2).abs() <= w.resolution_hz());
+        let spread = |s: &Spectrum| {
+            let floor: Vec<f64> = s
+                .frequency_hz
+                .iter()
+                .zip(&s.psd)
+                .filter(|(f, _)| **f > 0.6 && **f < 1.4)
+                .map(|(_, p)| *p)
+                .collect();
+            let m = floor.iter().sum::<f64>() / floor.len() as f64;
+            (floor.iter().map(|p| (p - m).powi(2)).sum::<f64>() / floor.len() as f64).sqrt() / m
+        };
+        let raw = power_spectrum(&x, DT_S, Window::Hann).unwrap();
+        // Seven half-overlapping segments: about √(7·0.7) ≈ 2.2 times steadier.
+        assert!(
+            spread(&w) < 0.6 * spread(&raw),
+            "{} vs {}",
+            spread(&w),
+            spread(&raw)
+        );
+        assert!(welch_spectrum(&x, DT_S, Window::Hann, 512, 512).is_err());
     }
 }

@@ -3,7 +3,7 @@
 use super::TrialResult;
 use crate::dsp::oscillator::Oscillator;
 use crate::dsp::sine_fit::fit_sine;
-use crate::dsp::spectrum::{power_spectrum, Spectrum, Window};
+use crate::dsp::spectrum::{welch_spectrum, Spectrum, Window};
 use crate::plot::{DelayBar, Figure, RefLine, Rgb, Series};
 use crate::rig::TableKind;
 use crate::script::G;
@@ -322,9 +322,22 @@ fn compare_xy(
     }
 }
 
-fn spectrum_of(t: &TrialResult, n: i64) -> Result<Spectrum, String> {
-    power_spectrum(t.frame(n), 1.0 / SAMPLE_HZ, Window::Hann)
-        .map_err(|e| format!("paper: spectrum of frame {n} of {}: {e}", t.def.key))
+/// Welch segment length for the figures' spectra, samples: 1024 of the
+/// 2048-sample record (341 s, resolution 0.0029 Hz, fine enough to part ν−ω
+/// = 0.0154 Hz from DC), half overlapping: three segments averaged.
+pub const WELCH_SEGMENT: usize = 1024;
+pub const WELCH_OVERLAP: usize = 512;
+
+/// The figures' PSD of a frame: Welch-averaged Hann segments.
+pub fn spectrum_of(t: &TrialResult, n: i64) -> Result<Spectrum, String> {
+    welch_spectrum(
+        t.frame(n),
+        1.0 / SAMPLE_HZ,
+        Window::Hann,
+        WELCH_SEGMENT,
+        WELCH_OVERLAP,
+    )
+    .map_err(|e| format!("paper: spectrum of frame {n} of {}: {e}", t.def.key))
 }
 
 /// PSD bins up to `max_hz`, with positive values only (log axis).
@@ -585,7 +598,7 @@ pub fn build_figure(
                     .log_y()
                     .with_series(Series::line("table angle φ (frame 2)", f, p))
                     .caption(format!(
-                        "Power spectrum (one-sided, Hann window) of the table-angle channel, frame 2, over the whole record. Peaks found within three decades of the largest: {}; the table drive was set to {:.4} Hz. {}",
+                        "Power spectrum of the table-angle channel, frame 2, over the whole record (one-sided; Welch average of three half-overlapping 1024-sample Hann segments). Peaks found within three decades of the largest: {}; the table drive was set to {:.4} Hz. {}",
                         peaks_note(&named_peaks(&s, t)),
                         t.def.table_hz,
                         conditions(t)
@@ -629,10 +642,11 @@ pub fn build_figure(
                     .x_label("Frequency (Hz)")
                     .y_label("PSD ((m/s²)²/Hz)")
                     .log_y()
-                    .with_series(Series::line("measured lateral (frame 54)", fm, pm))
+                    // Calculated first, so the measured is drawn over it.
                     .with_series(Series::dashed("calculated lateral (frame 26)", fc, pc).with_color(GREY))
+                    .with_series(Series::line("measured lateral (frame 54)", fm, pm))
                     .caption(format!(
-                        "Power spectra of lateral acceleration, gyro package on the yawing table, measured (solid, frame 54) and calculated (dashed, frame 26). Peaks found on the measured spectrum within three decades of the largest, named by the arm frequency ω = {:.4} Hz (armfit) and the table frequency ν = {:.4} Hz (spectrum of frame 2): {}. The memo: \"almost entirely the sum and difference frequencies, plus contributions from the primary frequencies due to the lesser terms\". {}",
+                        "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of lateral acceleration, gyro package on the yawing table, measured (solid, frame 54, drawn over) and calculated (dashed, frame 26). Peaks found on the measured spectrum within three decades of the largest, named by the arm frequency ω = {:.4} Hz (armfit) and the table frequency ν = {:.4} Hz (spectrum of frame 2): {}. The memo: \"almost entirely the sum and difference frequencies, plus contributions from the primary frequencies due to the lesser terms\". {}",
                         arm_hz_measured(t),
                         table_hz_measured(t),
                         peaks_note(&named_peaks(&sm, t)),
@@ -769,6 +783,15 @@ pub fn build_figure(
             let sa = spectrum_of(t, 27)?;
             let (fr, pr) = psd_series(&sr, 1.0);
             let (fa, pa) = psd_series(&sa, 1.0);
+            // The ×1000 boundary, from the rate spectrum's top to 12 decades
+            // under it, past the foot of the log axis (clipping trims it).
+            let top = pr.iter().fold(0.0f64, |m, v| m.max(*v));
+            let boundary = Series::dashed(
+                "0.132 Hz: rate ×1000 below",
+                vec![0.132, 0.132],
+                vec![top, top * 1e-12],
+            )
+            .with_color(GREY);
             FigureSpec {
                 number,
                 trials: vec![t.def.key],
@@ -778,10 +801,11 @@ pub fn build_figure(
                     .y_right_label("Acceleration PSD ((m/s²)²/Hz)")
                     .log_y()
                     .log_y_right()
+                    .with_series(boundary)
                     .with_series(Series::line("measured rate (51), ×1000 below 0.132 Hz", fr, pr))
                     .with_series(Series::dashed("fore-aft acceleration (27)", fa, pa).on_right())
                     .caption(format!(
-                        "Power spectra of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo so that any response at the arm frequency ω = {:.4} Hz would show) and of the fore-aft acceleration (dashed, right scale). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. Compare the rate's level near ω (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
+                        "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo, the boundary a grey dashed vertical line, so that any response at the arm frequency ω = {:.4} Hz would show) and of the fore-aft acceleration (dashed, right scale). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. Compare the rate's level near ω (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
                         arm_hz_measured(t),
                         peaks_note(&named_peaks(&spectrum_of(t, 51)?, t)),
                         peaks_note(&named_peaks(&sa, t)),

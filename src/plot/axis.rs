@@ -206,35 +206,57 @@ fn format_scientific(value: f64, digits: usize) -> String {
     }
 }
 
-/// Ticks at whole decades; with less than two decades in view, also at 2 and 5.
+/// Ticks at every whole decade, labelled 10ⁿ (every other one when more
+/// than eight are in view, so labels do not crowd); with less than two
+/// decades in view, also at 2 and 5, labelled plainly.
 fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<String>) {
     let first = lo.ceil() as i64;
     let last = hi.floor() as i64;
     let decades = (last - first + 1).max(0) as usize;
-    let stride = decades.div_ceil(8).max(1) as i64;
-    let mut values: Vec<f64> = (first..=last)
-        .filter(|d| (d - first) % stride == 0)
-        .map(|d| 10f64.powi(d as i32))
-        .collect();
     if decades < 2 {
-        let mut fine = Vec::new();
+        let mut values = Vec::new();
         for d in (lo.floor() as i64)..=(hi.ceil() as i64) {
             for m in [1.0, 2.0, 5.0] {
                 let v = m * 10f64.powi(d as i32);
                 if v.log10() >= lo - 1e-12 && v.log10() <= hi + 1e-12 {
-                    fine.push(v);
+                    values.push(v);
                 }
             }
         }
-        values = fine;
+        let ticks = values.iter().map(|v| v.log10()).collect();
+        let labels = values.iter().map(|v| format_plain_log_value(*v)).collect();
+        return (ticks, labels);
     }
-    let ticks = values.iter().map(|v| v.log10()).collect();
-    let labels = values.iter().map(|v| format_log_value(*v)).collect();
+    let stride = decades.div_ceil(8).max(1) as i64;
+    // Label the decades that are multiples of the stride, so 10⁰ is labelled.
+    let ticks = (first..=last).map(|d| d as f64).collect();
+    let labels = (first..=last)
+        .map(|d| {
+            if d.rem_euclid(stride) == 0 {
+                power_of_ten(d)
+            } else {
+                String::new()
+            }
+        })
+        .collect();
     (ticks, labels)
 }
 
-/// Decade labels: plain from 0.001 to 10000, "1e-6" style beyond.
-fn format_log_value(value: f64) -> String {
+/// "10⁵", "10⁻³", "10⁰" in Unicode superscripts (DejaVu Sans has them).
+pub fn power_of_ten(exponent: i64) -> String {
+    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut out = String::from("10");
+    if exponent < 0 {
+        out.push('⁻');
+    }
+    for c in exponent.unsigned_abs().to_string().chars() {
+        out.push(SUP[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    out
+}
+
+/// 2 and 5 ticks inside one or two decades: plain numbers.
+fn format_plain_log_value(value: f64) -> String {
     let exponent = value.log10().floor();
     if (-3.0..=4.0).contains(&exponent) {
         let decimals = (-exponent).max(0.0) as usize;
@@ -269,9 +291,18 @@ mod tests {
     fn log_ticks_are_decades() {
         let (ticks, labels) = log_ticks(-6.2, 0.3);
         assert_eq!(ticks.len(), 7);
-        assert_eq!(labels.first().unwrap(), "1e-6");
-        assert_eq!(labels[4], "0.01");
-        assert_eq!(labels.last().unwrap(), "1");
+        assert_eq!(labels.first().unwrap(), "10⁻⁶");
+        assert_eq!(labels[4], "10⁻²");
+        assert_eq!(labels.last().unwrap(), "10⁰");
+        // Ten decades (Fig. 5): a tick at each, none skipped, every other
+        // labelled, 10⁰ among them, all in one notation.
+        let (ticks, labels) = log_ticks(-4.3, 5.2);
+        assert_eq!(ticks, (-4..=5).map(|d| d as f64).collect::<Vec<_>>());
+        assert_eq!(
+            labels,
+            ["10⁻⁴", "", "10⁻²", "", "10⁰", "", "10²", "", "10⁴", ""]
+        );
+        assert_eq!(power_of_ten(-13), "10⁻¹³");
     }
 
     #[test]

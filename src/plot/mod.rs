@@ -24,3 +24,4 @@ pub use figure::{
 pub use font::{ensure_font_registered, FONT_FAMILY};
 pub use output::Format;
 pub use quick::quick_plot;
+pub use render::PixelLayout;

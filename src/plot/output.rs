@@ -39,15 +39,21 @@ impl Format {
 impl Figure {
     /// Renders to raw RGB8 pixels, row-major, `width * height * 3` bytes.
     pub fn render_rgb(&self) -> Result<Vec<u8>, PlotError> {
+        Ok(self.render_rgb_with_layout()?.0)
+    }
+
+    /// [`Figure::render_rgb`], with where the plotting rectangle and the
+    /// footer landed (for tests that check what was drawn where).
+    pub fn render_rgb_with_layout(&self) -> Result<(Vec<u8>, render::PixelLayout), PlotError> {
         self.validate()?;
         ensure_font_registered()?;
         let mut pixels = vec![0u8; self.width as usize * self.height as usize * 3];
-        {
+        let layout = {
             let root = BitMapBackend::with_buffer(&mut pixels, (self.width, self.height))
                 .into_drawing_area();
-            render::draw(&root, self)?;
-        }
-        Ok(pixels)
+            render::draw(&root, self)?
+        };
+        Ok((pixels, layout))
     }
 
     /// Renders to PNG file contents.

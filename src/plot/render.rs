@@ -90,11 +90,21 @@ impl Axes {
     }
 }
 
+/// Where a figure's parts landed, in pixels of the whole image.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PixelLayout {
+    /// The plotting rectangle (inside the frame): columns and rows, half-open.
+    pub plot_x: std::ops::Range<i32>,
+    pub plot_y: std::ops::Range<i32>,
+    /// First row of the footer (legend and caption).
+    pub footer_top: i32,
+}
+
 /// Draws the whole figure. The caller has run `fig.validate()`.
 pub(crate) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
-) -> Result<(), PlotError> {
+) -> Result<PixelLayout, PlotError> {
     let axes = Axes::plan(fig)?;
     root.fill(&WHITE).map_err(PlotError::draw)?;
 
@@ -122,6 +132,12 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(spec(&axes.x), spec(&axes.left))
         .map_err(PlotError::draw)?
         .set_secondary_coord(spec(&axes.x), spec(right_plan));
+    let (plot_x, plot_y) = chart.plotting_area().get_pixel_range();
+    let layout = PixelLayout {
+        plot_x,
+        plot_y,
+        footer_top: plot_height as i32,
+    };
 
     let x_formatter = |v: &f64| axes.x.label_of(*v);
     let left_formatter = |v: &f64| axes.left.label_of(*v);
@@ -149,15 +165,6 @@ pub(crate) fn draw<DB: DrawingBackend>(
             .draw()
             .map_err(PlotError::draw)?;
     }
-
-    // A closed frame round the data, as on the memo's plots.
-    chart
-        .plotting_area()
-        .draw(&Rectangle::new(
-            [(axes.x.lo, axes.left.lo), (axes.x.hi, axes.left.hi)],
-            BLACK.stroke_width(1),
-        ))
-        .map_err(PlotError::draw)?;
 
     // Both coordinate systems share one type, so one macro serves either side.
     macro_rules! draw_on {
@@ -191,26 +198,52 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 .zip(&s.y)
                 .map(|(x, y)| (axes.x.to_plot(*x), plan.to_plot(*y)))
                 .collect();
+        // Lines are clipped half their width inside the frame, so that the
+        // stroke's edge, not just its centre, stays in the plotting area.
+        let (px_x, px_y) = (
+            (axes.x.hi - axes.x.lo) / f64::from((layout.plot_x.end - layout.plot_x.start).max(1)),
+            (plan.hi - plan.lo) / f64::from((layout.plot_y.end - layout.plot_y.start).max(1)),
+        );
+        let inset = match s.style {
+            Style::Line | Style::Dashed => f64::from(style::LINE_WIDTH).div_euclid(2.0) + 0.5,
+            _ => 0.0,
+        };
         let rect = Rect {
-            x_lo: axes.x.lo,
-            x_hi: axes.x.hi,
-            y_lo: plan.lo,
-            y_hi: plan.hi,
+            x_lo: axes.x.lo + inset * px_x,
+            x_hi: axes.x.hi - inset * px_x,
+            y_lo: plan.lo + inset * px_y,
+            y_hi: plan.hi - inset * px_y,
         };
         let points = super::clip::thin(points, rect);
         let line = style::stroke(s.color, style::LINE_WIDTH);
         let visible = points.iter().copied().filter(|p| rect.contains(*p));
         match s.style {
             Style::Line => {
-                for piece in clip_polyline(&points, rect) {
-                    draw_on!(s.side, LineSeries::new(piece, line));
-                }
-            }
-            Style::Dashed => {
+                // Segment by segment: plotters strokes a wide polyline as one
+                // polygon with mitred joins, and at the sharp V of a noisy
+                // spectrum's floor the mitre spikes far past the vertex, out
+                // of the plot area (below the x axis in Figs. 5 and 20).
+                // Separate segments have no joins to spike.
                 for piece in clip_polyline(&points, rect) {
                     draw_on!(
                         s.side,
-                        DashedLineSeries::new(piece, style::DASH_PX, style::GAP_PX, line)
+                        piece
+                            .windows(2)
+                            .map(|w| PathElement::new(vec![w[0], w[1]], line))
+                    );
+                }
+            }
+            Style::Dashed => {
+                // Dashed by hand, each dash's segments drawn separately, for
+                // the same reason as solid lines (plotters' dashed series
+                // joins a dash across vertices, with mitres).
+                for piece in clip_polyline(&points, rect) {
+                    let dashes = dash_segments(&piece, (px_x, px_y));
+                    draw_on!(
+                        s.side,
+                        dashes
+                            .into_iter()
+                            .map(|(a, b)| PathElement::new(vec![a, b], line))
                     );
                 }
             }
@@ -225,6 +258,16 @@ pub(crate) fn draw<DB: DrawingBackend>(
             ),
         }
     }
+
+    // A closed frame round the data, as on the memo's plots, drawn over the
+    // series so that a line running along an edge cannot paint the frame.
+    chart
+        .plotting_area()
+        .draw(&Rectangle::new(
+            [(axes.x.lo, axes.left.lo), (axes.x.hi, axes.left.hi)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(PlotError::draw)?;
 
     for b in &fig.bars {
         let plan = axes.side(b.side);
@@ -254,7 +297,45 @@ pub(crate) fn draw<DB: DrawingBackend>(
 
     footer::draw(&footer_area, &footer_layout, legend_left_px)?;
     root.present().map_err(PlotError::draw)?;
-    Ok(())
+    Ok(layout)
+}
+
+/// The "on" parts of a dash pattern (`style::DASH_PX` on, `style::GAP_PX`
+/// off, measured in pixels along the line) laid along a polyline in plot
+/// space, as straight segments; `px` is the plot-space size of one pixel in
+/// x and y. The pattern runs on across vertices.
+fn dash_segments(points: &[(f64, f64)], px: (f64, f64)) -> Vec<((f64, f64), (f64, f64))> {
+    let (on, off) = (f64::from(style::DASH_PX), f64::from(style::GAP_PX));
+    let period = on + off;
+    let mut out = Vec::new();
+    let mut phase = 0.0f64; // pixels into the current period
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (((b.0 - a.0) / px.0).powi(2) + ((b.1 - a.1) / px.1).powi(2)).sqrt();
+        if len == 0.0 || !len.is_finite() {
+            continue;
+        }
+        let at = |d: f64| {
+            let t = d / len;
+            (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+        };
+        let mut d = 0.0;
+        while d < len {
+            let (until, drawing) = if phase < on {
+                (on - phase, true)
+            } else {
+                (period - phase, false)
+            };
+            // At least a micro-pixel, so rounding cannot stall the walk.
+            let step = until.min(len - d).max(1e-6);
+            if drawing && step > 0.0 {
+                out.push((at(d), at(d + step)));
+            }
+            d += step;
+            phase = (phase + step) % period;
+        }
+    }
+    out
 }
 
 /// A planned axis is its own plotters coordinate: linear in plot space, with
