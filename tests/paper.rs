@@ -316,3 +316,83 @@ fn table1_is_recovered_from_simulated_trials() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// report.html in a real headless browser: Chromium dumps the DOM it built
+/// (the title heading, every figure decoded as an image, the tables) and
+/// takes a screenshot that must not be blank. Skips, saying so, when no
+/// Chromium is installed (set MAGIC_CHROMIUM to its path to choose one).
+#[test]
+fn report_html_renders_in_a_headless_browser() {
+    let candidates = [
+        "chromium",
+        "chromium-browser",
+        "google-chrome",
+        "headless_shell",
+    ];
+    let browser = std::env::var("MAGIC_CHROMIUM").ok().or_else(|| {
+        candidates
+            .iter()
+            .find(|c| {
+                std::process::Command::new(c)
+                    .arg("--version")
+                    .output()
+                    .is_ok_and(|o| o.status.success())
+            })
+            .map(|c| c.to_string())
+    });
+    let Some(browser) = browser else {
+        eprintln!(
+            "SKIPPED report_html_renders_in_a_headless_browser: no Chromium found ({}; or set MAGIC_CHROMIUM)",
+            candidates.join(", ")
+        );
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("magic-paper-browser-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let report = generate(&PaperOptions {
+        out_dir: dir.clone(),
+        progress: false,
+        threads: 0,
+    })
+    .expect("paper generation succeeds");
+    let url = format!("file://{}", report.report_html.display());
+    let dom = std::process::Command::new(&browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--dump-dom",
+            &url,
+        ])
+        .output()
+        .expect("the browser runs");
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    assert!(
+        dom.contains("<h1>DREP TM 90-14 figures"),
+        "no title heading in the DOM"
+    );
+    assert_eq!(
+        dom.matches("<img").count(),
+        report.figures.len(),
+        "one image per figure"
+    );
+    assert!(dom.matches("<table>").count() >= 3, "the report's tables");
+    let shot = dir.join("shot.png");
+    let status = std::process::Command::new(&browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--window-size=1100,2400",
+            &format!("--screenshot={}", shot.display()),
+            &url,
+        ])
+        .status()
+        .expect("the browser runs");
+    assert!(status.success());
+    let img = image::open(&shot).expect("a screenshot").to_rgb8();
+    // Not blank: the title's and the first figure's dark pixels are there.
+    let dark = img.pixels().filter(|p| p.0.iter().all(|c| *c < 80)).count();
+    assert!(dark > 2000, "screenshot nearly blank ({dark} dark pixels)");
+    std::fs::remove_dir_all(&dir).ok();
+}

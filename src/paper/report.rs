@@ -61,22 +61,6 @@ fn md_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
     }
 }
 
-fn html_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
-    out.push_str("<table><tr>");
-    for h in header {
-        out.push_str(&format!("<th>{}</th>", html_escape(h)));
-    }
-    out.push_str("</tr>\n");
-    for row in rows {
-        out.push_str("<tr>");
-        for c in row {
-            out.push_str(&format!("<td>{}</td>", html_escape(c)));
-        }
-        out.push_str("</tr>\n");
-    }
-    out.push_str("</table>\n");
-}
-
 const INCIDENTAL_NOTE: &str = "Each angle is mean + amp·sin(θ − phase) in the arm angle θ (Eq. 4), fitted by linear least squares on [1, sin θ, cos θ] (`magic::paper::incidental_fit`). Roll β and pitch γ come from the gyro package's measured pitch (frame 51) and roll (52): on either table the package sees the bracket's tilt turned by the table angle φ (frame 2), which is undone exactly before the fit. The package cannot see yaw α (a turn about the vertical leaves its vertical reference alone), so α comes from the Watson rate sensor on the yawing table: its rate less the scaled encoder rate is α̇ = ω dα/dθ; divided by ω (armfit's ω0 and Eq. 6's series, frame 22) and integrated in θ it gives α's amplitude and phase (its mean is zero by the memo's definition). Means carry the gyro package's vertical-reference error (up to 0.2°, drawn per trial by the twin), which no fit can separate from them; phases carry the 2.1-2.2° of arm angle by which the macros' two-sample θ shift (0.667 s) exceeds the filter's delay (armfit's filter_delay_s, 0.616 s) at the arm frequency. Both are known from the trial (trial.toml's platform errors, armfit's delay), so the table gives the recovered value as fitted and corrected for them; the corrected means agree with the twin to 0.004° and the corrected phases to 0.5°.";
 
 const CHECKS_NOTE: &str = "Every number of MAGIC-NOTES §6 beside what this pipeline measures on the simulated trials. Each row is a memo claim (the memo's number against ours, where ours follows from the physics the twin simulates, not from a constant it was built with) or a twin-consistency check (we recover a constant the twin was built with from the memo: Table 1's motion, the Butterworth, the 1 % coupling, the 3.18 scale, the platform error, the Schaevitz constants fitted to the memo's calculated table); only the first kind tests the memo. The range in the second column is the one we test against, with the reason in the memo's wording; a FAIL is reported as found, with its likely cause in the last column.";
@@ -244,6 +228,61 @@ pub fn check_summary(checks: &[CheckRow]) -> String {
     )
 }
 
+const HTML_STYLE: &str = "body{font-family:sans-serif;max-width:1040px;margin:2em auto;line-height:1.4}img{max-width:100%;border:1px solid #ccc}table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #999;padding:3px 6px;vertical-align:top}code{background:#f3f3f3}";
+
+/// report.html from report.md: rendered by pulldown-cmark (tables on), with
+/// every `![…](figNN.png)` replaced by the PNG as a base64 data URI (marked
+/// by an `<!-- figNN.png -->` comment), so the page stands alone.
+pub fn markdown_to_html(md: &str, specs: &[FigureSpec], images: &[Vec<u8>]) -> String {
+    use pulldown_cmark::{html, CowStr, Event, Options, Parser, Tag};
+    let uri: BTreeMap<String, String> = specs
+        .iter()
+        .zip(images)
+        .map(|(s, png)| {
+            (
+                format!("fig{:02}.png", s.number),
+                format!("data:image/png;base64,{}", base64_encode(png)),
+            )
+        })
+        .collect();
+    let events = Parser::new_ext(md, Options::ENABLE_TABLES).flat_map(|event| match event {
+        Event::Start(Tag::Image {
+            link_type,
+            dest_url,
+            title,
+            id,
+        }) => match uri.get(dest_url.as_ref()) {
+            Some(data) => vec![
+                Event::Html(CowStr::from(format!("<!-- {dest_url} -->"))),
+                Event::Start(Tag::Image {
+                    link_type,
+                    dest_url: CowStr::from(data.clone()),
+                    title,
+                    id,
+                }),
+            ],
+            None => vec![Event::Start(Tag::Image {
+                link_type,
+                dest_url,
+                title,
+                id,
+            })],
+        },
+        other => vec![other],
+    });
+    let mut body = String::new();
+    html::push_html(&mut body, events);
+    let title = md
+        .lines()
+        .next()
+        .and_then(|l| l.strip_prefix("# "))
+        .unwrap_or("report");
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{}</title>\n<style>{HTML_STYLE}</style>\n</head><body>\n{body}</body></html>\n",
+        html_escape(title)
+    )
+}
+
 /// Writes both reports; returns their paths.
 pub fn write(
     out: &Path,
@@ -264,7 +303,7 @@ pub fn write(
     md.push_str("\n\nGenerated by `magic paper`.\n\n## Figures\n\n");
     for s in specs {
         md.push_str(&format!(
-            "### Figure {n}\n\n![Figure {n}](fig{n:02}.png)\n\n{}\n\n",
+            "### Figure {n}\n\n![Figure {n}](fig{n:02}.png)\n\n**Figure {n}.** {}\n\n",
             s.figure.caption,
             n = s.number
         ));
@@ -299,61 +338,8 @@ pub fn write(
     crate::io::atomic::write(&md_path, md.as_bytes())
         .map_err(|e| format!("paper: writing report.md: {e}"))?;
 
-    // HTML.
-    let mut html = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>DREP TM 90-14 figures, reproduced from simulated trials</title>\n<style>body{font-family:sans-serif;max-width:1040px;margin:2em auto;line-height:1.4}img{max-width:100%;border:1px solid #ccc}table{border-collapse:collapse}td,th{border:1px solid #999;padding:3px 6px;vertical-align:top}figure{margin:2em 0}</style>\n</head><body>\n<h1>DREP TM 90-14 figures, reproduced from simulated trials</h1>\n",
-    );
-    html.push_str(&format!(
-        "<p><strong>{}</strong></p>\n",
-        html_escape(PROVENANCE)
-    ));
-    html.push_str("<h2>Figures</h2>\n");
-    for (s, png) in specs.iter().zip(images) {
-        html.push_str(&format!(
-            "<figure id=\"fig{n:02}\"><!-- fig{n:02}.png --><img alt=\"Figure {n} (fig{n:02}.png)\" src=\"data:image/png;base64,{}\"><figcaption><b>Figure {n}.</b> {}</figcaption></figure>\n",
-            base64_encode(png),
-            html_escape(&s.figure.caption),
-            n = s.number
-        ));
-    }
-    html.push_str("<h2>Summary numbers returned by the example scripts</h2>\n<table><tr><th>trial</th><th>conditions</th><th>returned values</th></tr>\n");
-    for (key, cond, values) in &t.summaries {
-        let vals: Vec<String> = values
-            .iter()
-            .map(|(k, v)| format!("{} = {}", html_escape(k), num(*v)))
-            .collect();
-        html.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            html_escape(key),
-            html_escape(cond),
-            vals.join("<br>")
-        ));
-    }
-    html.push_str("</table>\n<h2>Schaevitz inclinometer: gain and delay (Eqs. 12 and 13)</h2>\n");
-    html.push_str(&format!("<p>{}</p>\n<table><tr>", html_escape(&osc_note())));
-    for h in &t.schaevitz_header {
-        html.push_str(&format!("<th>{}</th>", html_escape(h)));
-    }
-    html.push_str("</tr>\n");
-    for row in &t.schaevitz {
-        html.push_str("<tr>");
-        for c in row {
-            html.push_str(&format!("<td>{}</td>", html_escape(c)));
-        }
-        html.push_str("</tr>\n");
-    }
-    html.push_str(
-        "</table>\n<h2>Table 1: incidental motion recovered from the simulated trials</h2>\n",
-    );
-    html.push_str(&format!("<p>{}</p>\n", html_escape(INCIDENTAL_NOTE)));
-    html_table(&mut html, &INCIDENTAL_HEADER, &inc_rows);
-    html.push_str(&format!(
-        "<h2>MAGIC-NOTES §6: {}</h2>\n<p>{}</p>\n",
-        html_escape(&summary),
-        html_escape(CHECKS_NOTE)
-    ));
-    html_table(&mut html, &CHECK_HEADER, &chk_rows);
-    html.push_str("</body></html>\n");
+    // HTML: report.md rendered by pulldown-cmark, each figure inlined.
+    let html = markdown_to_html(&md, specs, images);
     let html_path = out.join("report.html");
     crate::io::atomic::write(&html_path, html.as_bytes())
         .map_err(|e| format!("paper: writing report.html: {e}"))?;
@@ -362,7 +348,31 @@ pub fn write(
 
 #[cfg(test)]
 mod tests {
-    use super::base64_encode;
+    use super::{base64_encode, markdown_to_html};
+    use crate::paper::figures::FigureSpec;
+    use crate::plot::Figure;
+
+    #[test]
+    fn html_is_rendered_markdown_with_figures_inlined() {
+        let md = "# Title here\n\nPlain `code` intro.\n\n![Figure 5](fig05.png)\n\n| a | b |\n|---|---|\n| 1 | 2 |\n";
+        let spec = FigureSpec {
+            number: 5,
+            trials: vec![],
+            figure: Figure::new("x"),
+        };
+        let html = markdown_to_html(md, &[spec], &[b"PNG".to_vec()]);
+        assert!(html.contains("<title>Title here</title>"));
+        assert!(html.contains("<h1>Title here</h1>"));
+        assert!(html.contains("<code>code</code>") && !html.contains('`'));
+        assert!(html.contains("<p>Plain") && !html.contains("<strong>Plain"));
+        assert!(html.contains("<!-- fig05.png -->"));
+        assert!(
+            html.contains("src=\"data:image/png;base64,UE5H\""),
+            "{html}"
+        );
+        assert!(!html.contains("src=\"fig05.png\""));
+        assert!(html.contains("<table>") && html.contains("<td>1</td>"));
+    }
 
     #[test]
     fn base64_matches_rfc4648_vectors() {
