@@ -30,6 +30,22 @@ fn paper_writes_every_figure_and_both_reports() {
         assert!(bytes.len() > 1000, "{name} is only {} bytes", bytes.len());
         assert_eq!(bytes[..8], PNG_SIGNATURE, "{name} is not a PNG");
         assert!(md.contains(&format!("]({name})")), "report.md lacks {name}");
+        // The report's PNG has no title or caption drawn in (the report
+        // carries them, `FigureSpec::for_report`); the standalone one does:
+        // same size, different pixels.
+        let captioned = dir.join(format!("fig{n:02}_captioned.png"));
+        let (a, b) = (
+            image::open(&path).unwrap().to_rgb8(),
+            image::open(&captioned)
+                .unwrap_or_else(|e| panic!("{}: {e}", captioned.display()))
+                .to_rgb8(),
+        );
+        assert_eq!(a.dimensions(), b.dimensions(), "{name}");
+        assert_ne!(
+            a.as_raw(),
+            b.as_raw(),
+            "{name}: the captioned PNG should differ"
+        );
         assert!(
             html.contains(&format!("<!-- {name} -->")),
             "report.html lacks {name}"

@@ -35,6 +35,17 @@ pub struct FigureSpec {
     pub figure: Figure,
 }
 
+impl FigureSpec {
+    /// The figure as it goes into the report: without the in-image
+    /// "Figure N" title and caption, which the report carries as text.
+    pub fn for_report(&self) -> Figure {
+        let mut f = self.figure.clone();
+        f.title.clear();
+        f.caption.clear();
+        f
+    }
+}
+
 const GREY: Rgb = Rgb(110, 110, 110);
 const SAMPLE_HZ: f64 = crate::rig::constants::SAMPLE_HZ;
 
@@ -876,6 +887,18 @@ mod tests {
         assert_eq!(name_peak(0.2510, w, v, 0.003), Some("ν+ω"));
         assert_eq!(name_peak(2.0 * w - v, w, v, 0.003), Some("2ω−ν"));
         assert_eq!(name_peak(0.6, w, v, 0.003), None);
+    }
+
+    #[test]
+    fn the_report_figure_has_no_title_or_caption() {
+        let spec = FigureSpec {
+            number: 7,
+            trials: vec![],
+            figure: Figure::new("Figure 7").caption("a caption"),
+        };
+        let f = spec.for_report();
+        assert!(f.title.is_empty() && f.caption.is_empty());
+        assert_eq!(spec.figure.caption, "a caption");
     }
 
     #[test]

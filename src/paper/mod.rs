@@ -337,15 +337,22 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
         threads,
         |spec| {
             let t = Instant::now();
+            // figNN.png goes into the reports, which carry title and caption
+            // as text; figNN_captioned.png stands alone with both drawn in.
             let path = out.join(format!("fig{:02}.png", spec.number));
+            let captioned = out.join(format!("fig{:02}_captioned.png", spec.number));
+            let write = |p: &Path, bytes: &[u8]| {
+                crate::io::atomic::write(p, bytes).map_err(|e| e.to_string())
+            };
             let r = spec
-                .figure
+                .for_report()
                 .render_png()
                 .map_err(|e| e.to_string())
+                .and_then(|bytes| write(&path, &bytes).map(|_| bytes))
                 .and_then(|bytes| {
-                    crate::io::atomic::write(&path, &bytes)
-                        .map_err(|e| e.to_string())
-                        .map(|_| bytes)
+                    let full = spec.figure.render_png().map_err(|e| e.to_string())?;
+                    write(&captioned, &full)?;
+                    Ok(bytes)
                 });
             (spec.number, path, r, t.elapsed())
         },
