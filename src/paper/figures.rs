@@ -524,7 +524,7 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
         51,
         40,
         &format!("{name} reading against the expected reading of Eq. 14 (true pitch plus the acceleration term)"),
-        "Angle (deg)",
+        "Angle (°)",
     );
     let fig = &mut spec.figure;
     fig.ref_lines.push(RefLine::labelled(
@@ -605,7 +605,7 @@ pub fn build_figure(
                 trials: vec![t.def.key],
                 figure: Figure::new("Figure 5")
                     .x_label("Frequency (Hz)")
-                    .y_label("PSD (deg²/Hz)")
+                    .y_label("PSD (°²/Hz)")
                     .log_y()
                     .with_series(Series::line("table angle φ (frame 2)", f, p))
                     .caption(format!(
@@ -671,7 +671,7 @@ pub fn build_figure(
             51,
             28,
             "Pitch, gyro package, yawing table",
-            "Pitch (deg)",
+            "Pitch (°)",
         ),
         12 => compare(
             number,
@@ -679,7 +679,7 @@ pub fn build_figure(
             52,
             29,
             "Roll, gyro package, yawing table",
-            "Roll (deg)",
+            "Roll (°)",
         ),
         13 => compare(
             number,
@@ -703,7 +703,7 @@ pub fn build_figure(
             51,
             6,
             "Pitch, gyro package, pitching table (calculated: φ + γ)",
-            "Pitch (deg)",
+            "Pitch (°)",
         ),
         16 => {
             let mut spec = compare(
@@ -712,7 +712,7 @@ pub fn build_figure(
                 52,
                 47,
                 "Roll, gyro package, pitching table (calculated: the incidental roll β through the pitch, β / cos(φ + γ), frame 47 = 17 / 7)",
-                "Roll (deg)",
+                "Roll (°)",
             );
             let residual: Vec<f64> = t
                 .require(52)?
@@ -770,7 +770,7 @@ pub fn build_figure(
                         .find(|(k, _)| k == "scale_deg_s_per_v")
                         .map_or("no scale".to_string(), |(_, v)| format!("{v:.3} °/s/V"))
                 ),
-                "Rate (deg/s)",
+                "Rate (°/s)",
             );
             let (xv, yv) = win_map(t, 30, |v| v - G);
             let (xa, ya) = win(t, accel);
@@ -808,7 +808,7 @@ pub fn build_figure(
                 trials: vec![t.def.key],
                 figure: Figure::new("Figure 20")
                     .x_label("Frequency (Hz)")
-                    .y_label("Rate PSD ((deg/s)²/Hz)")
+                    .y_label("Rate PSD ((°/s)²/Hz)")
                     .y_right_label("Acceleration PSD ((m/s²)²/Hz)")
                     .log_y()
                     .log_y_right()
