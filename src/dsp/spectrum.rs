@@ -82,6 +82,56 @@ impl Spectrum {
             * self.resolution_hz()
     }
 
+    /// Local maxima of the PSD above DC that reach `min_fraction` of the
+    /// largest bin, strongest first, at most `max_count`, each at least
+    /// `min_separation_bins` bins from a stronger one. The frequency of each
+    /// is refined by a parabola through the log power of the bin and its two
+    /// neighbours (exact for a Gaussian-shaped peak, within a tenth of a bin
+    /// for a Hann-windowed sinusoid).
+    pub fn peaks(
+        &self,
+        min_fraction: f64,
+        max_count: usize,
+        min_separation_bins: usize,
+    ) -> Vec<SpectralPeak> {
+        let p = &self.psd;
+        let top = p.iter().skip(1).fold(0.0f64, |m, v| m.max(*v));
+        if top <= 0.0 || p.len() < 3 {
+            return Vec::new();
+        }
+        let mut candidates: Vec<usize> = (1..p.len() - 1)
+            .filter(|&k| p[k] > p[k - 1] && p[k] >= p[k + 1] && p[k] >= min_fraction * top)
+            .collect();
+        candidates.sort_by(|a, b| p[*b].total_cmp(&p[*a]));
+        let mut chosen: Vec<usize> = Vec::new();
+        for k in candidates {
+            if chosen.len() >= max_count {
+                break;
+            }
+            if chosen.iter().all(|c| c.abs_diff(k) >= min_separation_bins) {
+                chosen.push(k);
+            }
+        }
+        let df = self.resolution_hz();
+        chosen
+            .into_iter()
+            .map(|k| {
+                let (a, b, c) = (p[k - 1].ln(), p[k].ln(), p[k + 1].ln());
+                let curvature = a - 2.0 * b + c;
+                let shift = if curvature < 0.0 && a.is_finite() && c.is_finite() {
+                    (0.5 * (a - c) / curvature).clamp(-0.5, 0.5)
+                } else {
+                    0.0
+                };
+                SpectralPeak {
+                    frequency_hz: (k as f64 + shift) * df,
+                    psd: p[k],
+                    bin: k,
+                }
+            })
+            .collect()
+    }
+
     /// A copy with the PSD multiplied by `factor` at every bin strictly below
     /// `cutoff_hz` (Fig. 20: the rate spectrum ×1000 below 0.132 Hz).
     pub fn scaled_below(&self, cutoff_hz: f64, factor: f64) -> Result<Spectrum, SpectrumError> {
@@ -98,6 +148,16 @@ impl Spectrum {
         }
         Ok(scaled)
     }
+}
+
+/// A local maximum of a spectrum (`Spectrum::peaks`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectralPeak {
+    /// Interpolated frequency of the peak.
+    pub frequency_hz: f64,
+    /// PSD of the peak's bin.
+    pub psd: f64,
+    pub bin: usize,
 }
 
 /// One-sided PSD of `samples` taken every `dt_s` seconds, mean removed.
@@ -147,6 +207,45 @@ pub fn power_spectrum(
         dt_s,
         window,
     })
+}
+
+/// Welch's averaged PSD: `samples` cut into segments of `segment_len`
+/// overlapping by `overlap` samples, each mean-removed, windowed and
+/// transformed as in [`power_spectrum`], and the one-sided PSDs averaged.
+/// Averaging K segments cuts the scatter of each bin by about √K at the
+/// cost of a resolution of 1/(segment_len dt). A record shorter than one
+/// segment is one segment.
+pub fn welch_spectrum(
+    samples: &[f64],
+    dt_s: f64,
+    window: Window,
+    segment_len: usize,
+    overlap: usize,
+) -> Result<Spectrum, SpectrumError> {
+    let n = samples.len();
+    let seg = segment_len.min(n).max(2);
+    if overlap >= seg {
+        return Err(SpectrumError::BadParameter {
+            what: "overlap (must be below the segment length)",
+            value: overlap as f64,
+        });
+    }
+    let step = seg - overlap;
+    let mut total: Option<Spectrum> = None;
+    let mut count = 0usize;
+    let mut start = 0;
+    while start + seg <= n.max(seg) {
+        let part = power_spectrum(&samples[start..(start + seg).min(n)], dt_s, window)?;
+        match &mut total {
+            None => total = Some(part),
+            Some(t) => t.psd.iter_mut().zip(&part.psd).for_each(|(a, b)| *a += b),
+        }
+        count += 1;
+        start += step;
+    }
+    let mut t = total.ok_or(SpectrumError::TooFewSamples { found: n })?;
+    t.psd.iter_mut().for_each(|p| *p /= count as f64);
+    Ok(t)
 }
 
 #[cfg(test)]
@@ -240,5 +339,75 @@ mod tests {
             assert_eq!(*b, expected);
         }
         assert!(s.scaled_below(f64::NAN, 2.0).is_err());
+    }
+
+    #[test]
+    fn peaks_finds_two_sinusoids_between_bins_strongest_first() {
+        let n = 2048;
+        // 0.1178 and 0.2511 Hz: the gyro trial's arm and 2ω+ν-like lines, off-bin.
+        let (f1, f2) = (0.1178, 0.2511);
+        let x: Vec<f64> = sine(n, f1, 1.0, 0.0)
+            .iter()
+            .zip(sine(n, f2, 0.3, 0.0))
+            .map(|(a, b)| a + b)
+            .collect();
+        let s = power_spectrum(&x, DT_S, Window::Hann).unwrap();
+        let peaks = s.peaks(1e-3, 5, 4);
+        assert_eq!(peaks.len(), 2, "{peaks:?}");
+        let df = s.resolution_hz();
+        assert!((peaks[0].frequency_hz - f1).abs() < 0.1 * df, "{peaks:?}");
+        assert!((peaks[1].frequency_hz - f2).abs() < 0.1 * df, "{peaks:?}");
+        // Power ratio (1/0.3)² = 11.1, within the scalloping of a Hann bin.
+        let ratio = peaks[0].psd / peaks[1].psd;
+        assert!((ratio / 11.11 - 1.0).abs() < 0.5, "{ratio}");
+    }
+
+    #[test]
+    fn welch_keeps_the_power_and_steadies_the_noise() {
+        // A sine of rms 1/√2 plus deterministic pseudo-noise: Welch's
+        // average keeps ∫PSD ≈ the mean square and its floor scatters less
+        // than one periodogram's (each bin of which is χ² with 2 degrees of
+        // freedom: relative spread about 1).
+        let n = 2048;
+        let mut state = 12345u64;
+        let mut noise = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let x: Vec<f64> = sine(n, 0.2, 1.0, 0.0).iter().map(|v| v + noise()).collect();
+        let mean_square = {
+            let m = x.iter().sum::<f64>() / n as f64;
+            x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / n as f64
+        };
+        let w = welch_spectrum(&x, DT_S, Window::Hann, 512, 256).unwrap();
+        assert_eq!(w.psd.len(), 257);
+        assert!(
+            (w.total_power() / mean_square - 1.0).abs() < 0.1,
+            "{}",
+            w.total_power()
+        );
+        assert!((w.peak_frequency_hz() - 0.2).abs() <= w.resolution_hz());
+        let spread = |s: &Spectrum| {
+            let floor: Vec<f64> = s
+                .frequency_hz
+                .iter()
+                .zip(&s.psd)
+                .filter(|(f, _)| **f > 0.6 && **f < 1.4)
+                .map(|(_, p)| *p)
+                .collect();
+            let m = floor.iter().sum::<f64>() / floor.len() as f64;
+            (floor.iter().map(|p| (p - m).powi(2)).sum::<f64>() / floor.len() as f64).sqrt() / m
+        };
+        let raw = power_spectrum(&x, DT_S, Window::Hann).unwrap();
+        // Seven half-overlapping segments: about √(7·0.7) ≈ 2.2 times steadier.
+        assert!(
+            spread(&w) < 0.6 * spread(&raw),
+            "{} vs {}",
+            spread(&w),
+            spread(&raw)
+        );
+        assert!(welch_spectrum(&x, DT_S, Window::Hann, 512, 512).is_err());
     }
 }

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-pub use report::base64_encode;
+pub use report::{base64_encode, check_summary};
 
 /// What to generate and where.
 #[derive(Debug, Clone)]
@@ -165,7 +165,7 @@ impl TrialResult {
         self.x
             .iter()
             .map(|x| {
-                let p = (x * crate::rig::constants::SAMPLE_HZ).round() as usize;
+                let p = (x * crate::memo::SAMPLE_HZ).round() as usize;
                 p.checked_sub(1)
                     .and_then(|k| self.truth.get(k))
                     .ok_or_else(|| format!("paper: trial {}: no truth row for {x} s", self.def.key))
@@ -176,7 +176,7 @@ impl TrialResult {
 
 /// Frames kept from every trial (cheap: 2048 points each).
 const KEPT_FRAMES: &[i64] = &[
-    1, 2, 6, 9, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 51, 52, 53, 54, 56,
+    1, 2, 6, 7, 9, 17, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 47, 51, 52, 53, 54, 56,
 ];
 
 /// Simulates, fits and analyses one trial.
@@ -337,15 +337,22 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
         threads,
         |spec| {
             let t = Instant::now();
+            // figNN.png goes into the reports, which carry title and caption
+            // as text; figNN_captioned.png stands alone with both drawn in.
             let path = out.join(format!("fig{:02}.png", spec.number));
+            let captioned = out.join(format!("fig{:02}_captioned.png", spec.number));
+            let write = |p: &Path, bytes: &[u8]| {
+                crate::io::atomic::write(p, bytes).map_err(|e| e.to_string())
+            };
             let r = spec
-                .figure
+                .for_report()
                 .render_png()
                 .map_err(|e| e.to_string())
+                .and_then(|bytes| write(&path, &bytes).map(|_| bytes))
                 .and_then(|bytes| {
-                    crate::io::atomic::write(&path, &bytes)
-                        .map_err(|e| e.to_string())
-                        .map(|_| bytes)
+                    let full = spec.figure.render_png().map_err(|e| e.to_string())?;
+                    write(&captioned, &full)?;
+                    Ok(bytes)
                 });
             (spec.number, path, r, t.elapsed())
         },
