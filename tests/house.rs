@@ -439,3 +439,34 @@ fn repl_frames_statistics_cover_only_the_range() {
         "{csv}"
     );
 }
+
+#[test]
+fn a_user_macro_replacing_a_built_in_is_noted() {
+    let root = temp("shadow");
+    let macros = root.join("env-macros");
+    std::fs::create_dir_all(&macros).unwrap();
+    std::fs::write(
+        macros.join("watson.rhai"),
+        "// macro watson\nprint(\"mine\");\n",
+    )
+    .unwrap();
+    let script = root.join("s.rhai");
+    std::fs::write(&script, "watson();\n").unwrap();
+    let out = magic()
+        .arg("run")
+        .arg(&script)
+        .arg("--data")
+        .arg(&root)
+        .arg("--out")
+        .arg(root.join("out"))
+        .env("MAGIC_MACROS", &macros)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    assert_eq!(stdout.trim(), "mine");
+    assert!(
+        stderr.contains("note: macro `watson` from") && stderr.contains("replaces the built-in"),
+        "{stderr}"
+    );
+}

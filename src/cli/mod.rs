@@ -114,6 +114,21 @@ fn wrap(text: &str, width: usize, indent: &str) -> String {
     out
 }
 
+/// Says on stderr which built-in macros a user folder replaces (from
+/// `--macros` or, easily forgotten, `MAGIC_MACROS`). Nothing when none.
+pub(crate) fn note_shadowed_macros(macro_dirs: &[PathBuf]) {
+    let mut dirs = macro_dirs.to_vec();
+    dirs.extend(crate::script::macros::env_dirs());
+    if dirs.is_empty() {
+        return;
+    }
+    if let Ok(defs) = crate::script::macros::load(&dirs) {
+        for (name, origin) in crate::script::macros::shadowed_builtins(&defs) {
+            eprintln!("note: macro `{name}` from {origin} replaces the built-in `{name}`");
+        }
+    }
+}
+
 /// For fuzzing: parses `args` as the command line and, for `run`, returns
 /// the `--dump` frame list its checks accept (None when anything refuses).
 /// Runs nothing and writes nothing.

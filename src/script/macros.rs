@@ -73,6 +73,16 @@ pub fn parse(name: &str, origin: String, text: String, builtin: bool) -> Result<
     })
 }
 
+/// The user macros (from `--macros` or `MAGIC_MACROS`) that take the place
+/// of a built-in one of the same name, as `(name, file)`: a user should be
+/// told, since the memo's port no longer runs under that name.
+pub fn shadowed_builtins(defs: &[MacroDef]) -> Vec<(String, String)> {
+    defs.iter()
+        .filter(|d| !d.builtin && BUILTIN.iter().any(|(name, _)| *name == d.name))
+        .map(|d| (d.name.clone(), d.origin.clone()))
+        .collect()
+}
+
 /// Every macro visible to a session: user folders first (in the order given,
 /// then those of `MAGIC_MACROS`), then the built-ins; the first of a name wins.
 pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
