@@ -17,39 +17,51 @@ use std::path::{Path, PathBuf};
 /// An I/O failure, always naming the file it concerns.
 #[derive(Debug, thiserror::Error)]
 pub enum IoError {
-    #[error("cannot read '{path}': {source}")]
+    #[error("cannot read '{}': {source}", shown(path))]
     Read {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("cannot write '{path}': {source}")]
+    #[error("cannot write '{}': {source}", shown(path))]
     Write {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("'{path}' is {len} bytes long, not a whole number of 2-byte values")]
+    #[error(
+        "'{}' is {len} bytes long, not a whole number of 2-byte values",
+        shown(path)
+    )]
     OddLength { path: PathBuf, len: u64 },
-    #[error("'{path}' is empty")]
+    #[error("'{}' is empty", shown(path))]
     Empty { path: PathBuf },
-    #[error("'{path}', line {line}: '{text}' is not a number")]
+    #[error("'{}', line {line}: '{text}' is not a number", shown(path))]
     NotANumber {
         path: PathBuf,
         line: usize,
         text: String,
     },
-    #[error("'{path}', line {line}: value {value} is not finite")]
+    #[error("'{}', line {line}: value {value} is not finite", shown(path))]
     NotFinite {
         path: PathBuf,
         line: usize,
         value: f64,
     },
-    #[error("'{path}': {message}")]
+    #[error("'{}': {message}", shown(path))]
     Csv { path: PathBuf, message: String },
-    #[error("'{path}' is {kind}, not a regular file; magic reads only regular files")]
+    #[error(
+        "'{}' is {kind}, not a regular file; magic reads only regular files",
+        shown(path)
+    )]
     NotRegular { path: PathBuf, kind: &'static str },
-    #[error("'{path}' is a symbolic link; magic does not write through links")]
+    #[error(
+        "'{}' is a symbolic link; magic does not write through links",
+        shown(path)
+    )]
     Link { path: PathBuf },
-    #[error("'{path}' holds {found} {unit}, more than the limit of {limit}")]
+    #[error(
+        "'{}' holds {found} {unit}, more than the limit of {limit}",
+        shown(path)
+    )]
     TooLarge {
         path: PathBuf,
         found: u64,
@@ -64,6 +76,17 @@ pub enum IoError {
 /// than this per allowed value is refused before it is read, so a runaway
 /// or hostile file cannot make the reader allocate gigabytes.
 pub const TEXT_BYTES_PER_VALUE: u64 = 64;
+
+/// A path as an error shows it: control characters (a newline in a file
+/// name) escaped, so the message stays one line that names the file.
+pub fn shown(path: &Path) -> String {
+    let text = path.display().to_string();
+    if text.chars().any(char::is_control) {
+        text.escape_debug().to_string()
+    } else {
+        text
+    }
+}
 
 /// The longest piece of a file quoted back in an error message.
 const QUOTE_CHARS: usize = 40;
@@ -166,6 +189,16 @@ impl IoError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_newline_in_a_file_name_keeps_the_message_on_one_line() {
+        let e = IoError::Empty {
+            path: PathBuf::from("trial/phi\nroti.mg2"),
+        };
+        let message = e.to_string();
+        assert_eq!(message, "'trial/phi\\nroti.mg2' is empty");
+        assert_eq!(message.lines().count(), 1);
+    }
 
     #[test]
     fn long_or_binary_words_are_quoted_short_and_escaped() {
