@@ -107,7 +107,11 @@ fn trial_name(dir: &Path) -> String {
 /// Checks what can be checked once, before any worker starts: the variables
 /// parse, the script compiles, trial names are distinct, and the output
 /// folder is not inside a trial folder.
-fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, String> {
+/// Returns the trial names and the macros the session loaded.
+fn preflight(
+    options: &BatchOptions,
+    trials: &[PathBuf],
+) -> Result<(Vec<String>, Vec<crate::script::MacroDef>), String> {
     if options.jobs > MAX_JOBS {
         return Err(format!(
             "error: --jobs {} is more than the {MAX_JOBS} worker threads a batch may start (0 means one per core)",
@@ -174,13 +178,14 @@ fn preflight(options: &BatchOptions, trials: &[PathBuf]) -> Result<Vec<String>, 
             options.out_dir.display()
         )
     })?;
-    Ok(names)
+    Ok((names, session.macros().to_vec()))
 }
 
 /// The checks `run` makes before any worker starts, for a caller that
-/// must know them passed before it takes the output folder's lock.
-pub fn check(options: &BatchOptions) -> Result<(), String> {
-    preflight(options, &select_trials(&options.trials, options.shard)).map(|_| ())
+/// must know them passed before it takes the output folder's lock;
+/// returns the macros the batch will see.
+pub fn check(options: &BatchOptions) -> Result<Vec<crate::script::MacroDef>, String> {
+    preflight(options, &select_trials(&options.trials, options.shard)).map(|(_, m)| m)
 }
 
 /// Most worker threads a batch starts: each has a 16 MiB stack, and more
@@ -203,6 +208,8 @@ pub fn lock_out_dir(out_dir: &Path) -> Result<OutLock, String> {
         )
     })?;
     let path = out_dir.join(".magic-batch.lock");
+    // sandbox-ok: the batch's own lock file in the output folder the user
+    // named, never a script's input or output; it holds no data.
     let file = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
@@ -261,7 +268,7 @@ pub fn run(
     on_done: &(dyn Fn(&TrialOutcome) + Sync),
 ) -> Result<Vec<TrialOutcome>, String> {
     let trials = select_trials(&options.trials, options.shard);
-    let names = preflight(options, &trials)?;
+    let (names, _) = preflight(options, &trials)?;
     // Workers get the main thread's 8 MiB of stack and more: the call-depth
     // cap (--max-call-depth, at most 256) was sized on the main thread, and
     // rayon's default stack is smaller.

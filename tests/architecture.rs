@@ -109,12 +109,21 @@ fn every_read_goes_through_the_one_opener_and_every_write_through_the_atomic_wri
                 );
             }
         }
-        if !name.ends_with("src/io/atomic.rs") {
-            for word in ["File::create(", "fs::write("] {
-                assert!(
-                    !code.contains(word),
-                    "{name} writes with `{word}`: use io::atomic (no links followed, no half files)"
-                );
+        if !name.ends_with("src/io/atomic.rs") && !name.ends_with("src/io/open.rs") {
+            for word in ["File::create(", "fs::write(", "OpenOptions::new()"] {
+                for (i, line) in code.lines().enumerate() {
+                    // A deliberate exception says so just above: `// sandbox-ok: why`.
+                    let marked = code
+                        .lines()
+                        .skip(i.saturating_sub(3))
+                        .take(i - i.saturating_sub(3))
+                        .any(|l| l.contains("sandbox-ok"));
+                    assert!(
+                        !line.contains(word) || marked,
+                        "{name}:{} opens a file with `{word}`: use io::open / io::atomic (no links followed, no FIFO waits, no half files), or mark a deliberate exception `// sandbox-ok: why`",
+                        i + 1
+                    );
+                }
             }
         }
     }

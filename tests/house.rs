@@ -15,6 +15,18 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
+/// `magic run SCRIPT --data DATA --out OUT`, for more arguments to be added.
+fn run_cmd(script: &Path, data: &Path, out: &Path) -> Command {
+    let mut cmd = magic();
+    cmd.arg("run")
+        .arg(script)
+        .arg("--data")
+        .arg(data)
+        .arg("--out")
+        .arg(out);
+    cmd
+}
+
 fn text(out: &Output) -> (String, String) {
     (
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -75,13 +87,7 @@ fn a_macro_named_like_a_plotting_command_is_refused() {
     std::fs::write(dir.join("save.rhai"), "// macro save\nprint(1);\n").unwrap();
     let script = root.join("s.rhai");
     std::fs::write(&script, "1\n").unwrap();
-    let run = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&dir)
-        .arg("--out")
-        .arg(dir.join("out"))
+    let run = run_cmd(&script, &root, &root.join("out"))
         .arg("--macros")
         .arg(&dir)
         .output()
@@ -99,15 +105,7 @@ fn a_macro_called_with_the_wrong_number_of_arguments_says_what_it_takes() {
     let dir = temp("arity");
     let script = dir.join("s.rhai");
     std::fs::write(&script, "expt(1);\n").unwrap();
-    let out = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&dir)
-        .arg("--out")
-        .arg(dir.join("out"))
-        .output()
-        .unwrap();
+    let out = run_cmd(&script, &dir, &dir.join("out")).output().unwrap();
     let (_, stderr) = text(&out);
     assert!(
         stderr.contains(
@@ -174,15 +172,7 @@ fn scripts_see_the_trial_map_under_run() {
         "#{ name: trial.name, table: trial.table, sensor: trial.sensor, points: trial.spec.points }\n",
     )
     .unwrap();
-    let out = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&data)
-        .arg("--out")
-        .arg(dir.join("out"))
-        .output()
-        .unwrap();
+    let out = run_cmd(&script, &data, &dir.join("out")).output().unwrap();
     let (stdout, stderr) = text(&out);
     assert!(out.status.success(), "{stderr}");
     for line in [
@@ -211,13 +201,7 @@ fn dumps_and_csv_write_zero_not_minus_zero_and_skip_unwritten_frames() {
     )
     .unwrap();
     let csv = dir.join("d.csv");
-    let out = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&data)
-        .arg("--out")
-        .arg(dir.join("out"))
+    let out = run_cmd(&script, &data, &dir.join("out"))
         .args(["--dump", "1-5", "--dump-csv"])
         .arg(&csv)
         .output()
@@ -229,13 +213,7 @@ fn dumps_and_csv_write_zero_not_minus_zero_and_skip_unwritten_frames() {
     assert!(body.starts_with("point,x,f1,f2,f3\n"), "{body}");
     assert!(!body.contains("-0\n") && !body.contains("-0,"), "{body}");
     // To standard output with `-`.
-    let out = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&data)
-        .arg("--out")
-        .arg(dir.join("out"))
+    let out = run_cmd(&script, &data, &dir.join("out"))
         .args(["--dump", "1,3", "--dump-csv", "-"])
         .output()
         .unwrap();
@@ -249,13 +227,7 @@ fn set_strips_the_shell_users_quotes() {
     let dir = temp("quotes");
     let script = dir.join("s.rhai");
     std::fs::write(&script, "name\n").unwrap();
-    let out = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&dir)
-        .arg("--out")
-        .arg(dir.join("out"))
+    let out = run_cmd(&script, &dir, &dir.join("out"))
         .args(["--set", "name=\"a b\""])
         .output()
         .unwrap();
@@ -452,13 +424,7 @@ fn a_user_macro_replacing_a_built_in_is_noted() {
     .unwrap();
     let script = root.join("s.rhai");
     std::fs::write(&script, "watson();\n").unwrap();
-    let out = magic()
-        .arg("run")
-        .arg(&script)
-        .arg("--data")
-        .arg(&root)
-        .arg("--out")
-        .arg(root.join("out"))
+    let out = run_cmd(&script, &root, &root.join("out"))
         .env("MAGIC_MACROS", &macros)
         .output()
         .unwrap();

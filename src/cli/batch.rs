@@ -57,8 +57,8 @@ pub fn batch(args: BatchArgs) -> Result<(), String> {
     };
     // Held until the summary is written: a second batch into this folder
     // is refused instead of racing this one.
-    crate::batch::check(&options)?;
-    super::note_shadowed_macros(&options.session.macro_dirs);
+    let macros = crate::batch::check(&options)?;
+    super::note_shadowed_macros(&macros);
     let _lock = crate::batch::lock_out_dir(&options.out_dir)?;
     crate::batch::remove_stale_temporaries(&options.out_dir);
     let count = crate::batch::select_trials(&options.trials, options.shard).len();

@@ -115,17 +115,11 @@ fn wrap(text: &str, width: usize, indent: &str) -> String {
 }
 
 /// Says on stderr which built-in macros a user folder replaces (from
-/// `--macros` or, easily forgotten, `MAGIC_MACROS`). Nothing when none.
-pub(crate) fn note_shadowed_macros(macro_dirs: &[PathBuf]) {
-    let mut dirs = macro_dirs.to_vec();
-    dirs.extend(crate::script::macros::env_dirs());
-    if dirs.is_empty() {
-        return;
-    }
-    if let Ok(defs) = crate::script::macros::load(&dirs) {
-        for (name, origin) in crate::script::macros::shadowed_builtins(&defs) {
-            eprintln!("note: macro `{name}` from {origin} replaces the built-in `{name}`");
-        }
+/// `--macros` or, easily forgotten, `MAGIC_MACROS`), given the macros a
+/// session loaded. Nothing when none.
+pub(crate) fn note_shadowed_macros(defs: &[crate::script::MacroDef]) {
+    for (name, origin) in crate::script::macros::shadowed_builtins(defs) {
+        eprintln!("note: macro `{name}` from {origin} replaces the built-in `{name}`");
     }
 }
 

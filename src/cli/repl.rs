@@ -70,7 +70,7 @@ pub fn repl(args: ReplArgs) -> Result<(), String> {
         limits: args.limits.limits()?,
     })
     .map_err(|e| e.to_string())?;
-    super::note_shadowed_macros(&args.macro_dirs);
+    super::note_shadowed_macros(session.macros());
     let interactive = std::io::stdin().is_terminal();
     let mut repl = Repl::new(session);
 

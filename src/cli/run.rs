@@ -104,7 +104,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     check_folders(&args.data, &args.out, args.limits.allow_any_path)?;
     let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
     let mut session = Session::new(options).map_err(|e| e.to_string())?;
-    super::note_shadowed_macros(&args.macro_dirs);
+    super::note_shadowed_macros(session.macros());
     for assignment in &args.set {
         let (name, value) = crate::script::parse_assignment(assignment)?;
         session.set_var(name, value);

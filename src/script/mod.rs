@@ -862,6 +862,7 @@ mod tests {
         // allowed a fresh 64 function levels and this overflowed the stack.
         let dir = std::env::temp_dir().join(format!("script-mutual-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
+        // sandbox-ok: a unit test writing its own fixture.
         std::fs::write(
             dir.join("pingpong.rhai"),
             "// macro pingpong n\n// recursion through a function\n\

@@ -467,55 +467,37 @@ fn a_piped_repl_reports_an_unfinished_last_entry() {
     assert!(!String::from_utf8_lossy(&r.stdout).contains('1'));
 }
 
+/// `magic simulate` of a 64-point Watson trial with `seed` into `dir`.
+fn simulate_64_points(seed: &str, dir: &Path) -> Output {
+    magic()
+        .args([
+            "simulate", "--sensor", "watson", "--table", "horiz", "--arm-hz", "0.12",
+        ])
+        .args([
+            "--table-hz",
+            "0.17",
+            "--points",
+            "64",
+            "--seed",
+            seed,
+            "--out",
+        ])
+        .arg(dir)
+        .output()
+        .unwrap()
+}
+
 // 12. A seed trial.toml cannot record is refused before anything is written.
 #[test]
 fn simulate_refuses_a_seed_past_i64_and_writes_nothing() {
     let rig = Rig::new("seed");
     let dir = rig.root.join("t");
-    let r = magic()
-        .args([
-            "simulate",
-            "--sensor",
-            "watson",
-            "--table",
-            "horiz",
-            "--arm-hz",
-            "0.12",
-            "--table-hz",
-            "0.17",
-            "--points",
-            "64",
-            "--seed",
-            "9223372036854775808",
-            "--out",
-        ])
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let r = simulate_64_points("9223372036854775808", &dir);
     assert!(!r.status.success());
     assert!(String::from_utf8_lossy(&r.stderr).contains("--seed"));
     assert!(!dir.exists(), "a half-made trial was left");
     // The largest accepted seed makes a whole trial.
-    let r = magic()
-        .args([
-            "simulate",
-            "--sensor",
-            "watson",
-            "--table",
-            "horiz",
-            "--arm-hz",
-            "0.12",
-            "--table-hz",
-            "0.17",
-            "--points",
-            "64",
-            "--seed",
-            "9223372036854775807",
-            "--out",
-        ])
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let r = simulate_64_points("9223372036854775807", &dir);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let toml = std::fs::read_to_string(dir.join("trial.toml")).unwrap();
     assert!(toml.contains("9223372036854775807"), "{toml}");
