@@ -220,15 +220,10 @@ pub fn command_forms_markdown() -> String {
             "spectrum fig F 'style' 'label' [cutoff_hz factor]",
         ),
     ];
-    let mut signatures: Vec<&str> = crate::script::catalog::COMMANDS
+    let signatures: Vec<&str> = crate::script::catalog::COMMANDS
         .iter()
         .map(|c| c.signature)
         .collect();
-    signatures.extend(
-        crate::script::plotting::PLOT_COMMANDS
-            .iter()
-            .map(|(s, _)| *s),
-    );
     let mut out = String::from("| command | classic form |\n|---|---|\n");
     let mut seen: Vec<String> = Vec::new();
     for sig in signatures {

@@ -179,18 +179,13 @@ pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
     match command {
         Some(name) => {
             if let Some(c) = catalog::find(name) {
-                let _ = writeln!(out, "{}\n\n  {}\n\n  {}", c.signature, c.summary, c.rules);
-                return Ok(out);
-            }
-            // The plotting commands (one name may have several forms).
-            let plots: Vec<_> = crate::script::plotting::PLOT_COMMANDS
-                .iter()
-                .filter(|(sig, _)| sig.split('(').next().map(str::trim) == Some(name))
-                .collect();
-            if !plots.is_empty() {
-                for (signature, summary) in plots {
-                    let _ = writeln!(out, "{signature}\n\n  {}\n", wrap(summary, 76, "  "));
-                }
+                let _ = writeln!(
+                    out,
+                    "{}\n\n  {}\n\n  {}",
+                    c.signature,
+                    wrap(c.summary, 76, "  "),
+                    wrap(c.rules, 76, "  ")
+                );
                 return Ok(out);
             }
             // A macro: its header, parameters and the file it came from.
@@ -263,10 +258,6 @@ pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
                         wrap(c.summary, 90, "      ")
                     );
                 }
-            }
-            let _ = writeln!(out, "\n{}:", catalog::Group::Figures.title());
-            for (signature, summary) in crate::script::plotting::PLOT_COMMANDS {
-                let _ = writeln!(out, "  {signature}\n      {}", wrap(summary, 90, "      "));
             }
             let _ = writeln!(
                 out,

@@ -377,19 +377,12 @@ impl Repl {
         }
     }
 
-    /// Commands, plotting commands, macros, variables and `:` commands.
+    /// Commands, macros, variables and `:` commands.
     fn completion_names(&self) -> Vec<String> {
         let mut names: Vec<String> = crate::script::catalog::COMMANDS
             .iter()
             .map(|c| c.name.to_string())
             .collect();
-        for (signature, _) in crate::script::plotting::PLOT_COMMANDS {
-            let name: String = signature
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            names.push(name);
-        }
         names.extend(self.session.macros().iter().map(|m| m.name.clone()));
         names.extend(self.session.var_names());
         names.extend(META_COMMANDS.iter().map(|s| s.to_string()));

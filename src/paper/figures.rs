@@ -525,11 +525,11 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
         "Angle (°)",
     );
     let fig = &mut spec.figure;
-    fig.ref_lines.push(RefLine::labelled(
+    fig.push_ref_line(RefLine::labelled(
         bound,
         format!("true pitch amplitude ±{bound:.1}°"),
     ));
-    fig.ref_lines.push(RefLine::new(-bound));
+    fig.push_ref_line(RefLine::new(-bound));
     let mut extra = format!(
         " Dashed lines: ± the true pitch amplitude ({bound:.2}°), which the reading exceeds under the arm's accelerations."
     );
@@ -539,7 +539,7 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
             .iter()
             .chain(t.frame(40))
             .fold(bound, |m, v| m.max(*v));
-        fig.bars.push(DelayBar::new(
+        fig.push_bar(DelayBar::new(
             window(t).0 + 2.0,
             ours,
             top * 1.06,

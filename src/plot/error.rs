@@ -45,6 +45,12 @@ pub enum PlotError {
     },
     #[error("cannot save '{path}': expected a .png or .svg extension, found {found}")]
     UnsupportedExtension { path: PathBuf, found: String },
+    #[error(
+        "panel {panel} of {panels} holds no series: every panel up to the last used needs one"
+    )]
+    EmptyPanel { panel: usize, panels: usize },
+    #[error("a figure with stacked panels has no right-hand axis: put each quantity in a panel of its own")]
+    RightAxisInPanels,
     #[error("cannot register the embedded font: {0}")]
     Font(String),
     #[error("drawing failed: {0}")]

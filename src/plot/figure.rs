@@ -43,6 +43,49 @@ impl Rgb {
     pub const BLACK: Rgb = Rgb(0, 0, 0);
 }
 
+/// The colours a script may name, with matplotlib's "tab" values so that
+/// figures look familiar; the quick `plot` cycles through them after black.
+pub const NAMED_COLOURS: &[(&str, Rgb)] = &[
+    ("black", Rgb(0, 0, 0)),
+    ("blue", Rgb(0x1f, 0x77, 0xb4)),
+    ("orange", Rgb(0xff, 0x7f, 0x0e)),
+    ("green", Rgb(0x2c, 0xa0, 0x2c)),
+    ("red", Rgb(0xd6, 0x27, 0x28)),
+    ("purple", Rgb(0x94, 0x67, 0xbd)),
+    ("brown", Rgb(0x8c, 0x56, 0x4b)),
+    ("pink", Rgb(0xe3, 0x77, 0xc2)),
+    ("grey", Rgb(0x7f, 0x7f, 0x7f)),
+    ("olive", Rgb(0xbc, 0xbd, 0x22)),
+    ("cyan", Rgb(0x17, 0xbe, 0xcf)),
+];
+
+/// The names of [`NAMED_COLOURS`], for error messages.
+pub const COLOUR_NAMES: [&str; 11] = [
+    "black", "blue", "orange", "green", "red", "purple", "brown", "pink", "grey", "olive", "cyan",
+];
+
+/// A colour by name (`"gray"` too), case-insensitively.
+pub fn named_colour(name: &str) -> Option<Rgb> {
+    let name = name.trim().to_ascii_lowercase();
+    let name = if name == "gray" {
+        "grey".to_string()
+    } else {
+        name
+    };
+    NAMED_COLOURS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, c)| *c)
+}
+
+/// The n-th colour of the cycle (black first, as on the memo's plots).
+pub fn cycle_colour(n: usize) -> Rgb {
+    NAMED_COLOURS[n % NAMED_COLOURS.len()].1
+}
+
+/// Most stacked panels one figure holds.
+pub const MAX_PANELS: usize = 8;
+
 impl Default for Rgb {
     fn default() -> Self {
         Rgb::BLACK
@@ -58,6 +101,12 @@ pub struct Series {
     pub style: Style,
     pub side: AxisSide,
     pub color: Rgb,
+    /// Line width in pixels (`None`: the house width).
+    pub width_px: Option<u32>,
+    /// Marker half-width (triangles) or radius (points) in pixels.
+    pub marker_px: Option<u32>,
+    /// Stacked panel, 0 = top.
+    pub panel: usize,
 }
 
 impl Series {
@@ -69,6 +118,9 @@ impl Series {
             style,
             side: AxisSide::Left,
             color: Rgb::BLACK,
+            width_px: None,
+            marker_px: None,
+            panel: 0,
         }
     }
     /// Solid curve (calculated values).
@@ -107,6 +159,8 @@ pub struct DelayBar {
     pub y: f64,
     pub label: String,
     pub side: AxisSide,
+    /// Stacked panel, 0 = top.
+    pub panel: usize,
 }
 
 impl DelayBar {
@@ -117,6 +171,7 @@ impl DelayBar {
             y,
             label: label.into(),
             side: AxisSide::Left,
+            panel: 0,
         }
     }
 }
@@ -128,6 +183,8 @@ pub struct RefLine {
     pub y: f64,
     pub label: Option<String>,
     pub side: AxisSide,
+    /// Stacked panel, 0 = top.
+    pub panel: usize,
 }
 
 impl RefLine {
@@ -136,6 +193,7 @@ impl RefLine {
             y,
             label: None,
             side: AxisSide::Left,
+            panel: 0,
         }
     }
     pub fn labelled(y: f64, label: impl Into<String>) -> Self {
@@ -143,6 +201,7 @@ impl RefLine {
             y,
             label: Some(label.into()),
             side: AxisSide::Left,
+            panel: 0,
         }
     }
 }
@@ -185,6 +244,12 @@ pub struct Figure {
     pub show_legend: bool,
     pub width: u32,
     pub height: u32,
+    /// Light grid lines at the major ticks.
+    pub grid: bool,
+    /// The left y axes of stacked panels 1, 2, … (panel 0's is `y_left`).
+    pub panel_axes: Vec<Axis>,
+    /// The panel that `push_series` and friends add to.
+    pub current_panel: usize,
 }
 
 impl Default for Figure {
@@ -201,6 +266,9 @@ impl Default for Figure {
             show_legend: true,
             width: DEFAULT_SIZE.0,
             height: DEFAULT_SIZE.1,
+            grid: false,
+            panel_axes: Vec::new(),
+            current_panel: 0,
         }
     }
 }
@@ -272,10 +340,95 @@ impl Figure {
         self.ref_lines.push(line);
         self
     }
-    /// Adds a series in place (for callers that build figures incrementally).
-    pub fn push_series(&mut self, series: Series) -> &mut Self {
+    /// Adds a series in place (for callers that build figures
+    /// incrementally), in the current panel.
+    pub fn push_series(&mut self, mut series: Series) -> &mut Self {
+        series.panel = self.current_panel;
         self.series.push(series);
         self
+    }
+    /// Adds a reference line in the current panel.
+    pub fn push_ref_line(&mut self, mut line: RefLine) -> &mut Self {
+        line.panel = self.current_panel;
+        self.ref_lines.push(line);
+        self
+    }
+    /// Adds a delay bar in the current panel.
+    pub fn push_bar(&mut self, mut bar: DelayBar) -> &mut Self {
+        bar.panel = self.current_panel;
+        self.bars.push(bar);
+        self
+    }
+    /// Makes `panel` (0 = top, below [`MAX_PANELS`]) the current one.
+    pub fn select_panel(&mut self, panel: usize) {
+        self.current_panel = panel.min(MAX_PANELS - 1);
+        while self.panel_axes.len() < self.current_panel {
+            self.panel_axes.push(Axis::default());
+        }
+    }
+    /// The left y axis of `panel`.
+    pub fn panel_axis(&self, panel: usize) -> &Axis {
+        match panel {
+            0 => &self.y_left,
+            n => self.panel_axes.get(n - 1).unwrap_or(&self.y_left),
+        }
+    }
+    fn current_axis_mut(&mut self) -> &mut Axis {
+        match self.current_panel {
+            0 => &mut self.y_left,
+            n => &mut self.panel_axes[n - 1],
+        }
+    }
+    /// The current panel's left y-axis title.
+    pub fn set_y_label(&mut self, label: String) {
+        self.current_axis_mut().label = label;
+    }
+    /// The current panel's left y range.
+    pub fn set_y_range(&mut self, range: Option<(f64, f64)>) {
+        self.current_axis_mut().range = range;
+    }
+    /// A log left y axis on the current panel.
+    pub fn set_log_y(&mut self) {
+        self.current_axis_mut().scale = Scale::Log;
+    }
+    /// Stacked panels in use (1 when none was asked for).
+    pub fn panel_count(&self) -> usize {
+        1 + self.series.iter().map(|s| s.panel).max().unwrap_or(0)
+    }
+    /// Panel `panel` as a figure of its own: its series, lines and bars,
+    /// its y axis; the shared x axis, no title or caption.
+    pub fn panel_view(&self, panel: usize) -> Figure {
+        Figure {
+            title: String::new(),
+            caption: String::new(),
+            x_axis: self.x_axis.clone(),
+            y_left: self.panel_axis(panel).clone(),
+            y_right: Axis::default(),
+            series: self
+                .series
+                .iter()
+                .filter(|s| s.panel == panel)
+                .cloned()
+                .collect(),
+            bars: self
+                .bars
+                .iter()
+                .filter(|b| b.panel == panel)
+                .cloned()
+                .collect(),
+            ref_lines: self
+                .ref_lines
+                .iter()
+                .filter(|r| r.panel == panel)
+                .cloned()
+                .collect(),
+            show_legend: false,
+            width: self.width,
+            height: self.height,
+            grid: self.grid,
+            panel_axes: Vec::new(),
+            current_panel: 0,
+        }
     }
 
     /// True when anything is drawn against the right-hand axis.
@@ -299,6 +452,18 @@ impl Figure {
         }
         if self.series.is_empty() {
             return Err(PlotError::NoSeries);
+        }
+        let panels = self.panel_count();
+        if panels > 1 {
+            if let Some(empty) = (0..panels).find(|p| !self.series.iter().any(|s| s.panel == *p)) {
+                return Err(PlotError::EmptyPanel {
+                    panel: empty + 1,
+                    panels,
+                });
+            }
+            if self.uses_right_axis() {
+                return Err(PlotError::RightAxisInPanels);
+            }
         }
         for s in &self.series {
             if s.x.len() != s.y.len() {

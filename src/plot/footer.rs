@@ -170,7 +170,7 @@ fn draw_swatch<DB: DrawingBackend>(
             Ok(())
         }
         Style::Triangles => area.draw(&PathElement::new(
-            style::triangle_outline()
+            style::triangle_outline(style::TRIANGLE_PX)
                 .into_iter()
                 .map(|(dx, dy)| (centre.0 + dx, centre.1 + dy))
                 .collect::<Vec<_>>(),

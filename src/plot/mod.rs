@@ -19,7 +19,8 @@ mod style;
 pub use axis::format_tick;
 pub use error::PlotError;
 pub use figure::{
-    Axis, AxisSide, DelayBar, Figure, RefLine, Rgb, Scale, Series, Style, DEFAULT_SIZE, SIZE_LIMITS,
+    cycle_colour, named_colour, Axis, AxisSide, DelayBar, Figure, RefLine, Rgb, Scale, Series,
+    Style, COLOUR_NAMES, DEFAULT_SIZE, MAX_PANELS, NAMED_COLOURS, SIZE_LIMITS,
 };
 pub use font::{ensure_font_registered, FONT_FAMILY};
 pub use output::Format;

@@ -105,7 +105,6 @@ pub(crate) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
 ) -> Result<PixelLayout, PlotError> {
-    let axes = Axes::plan(fig)?;
     root.fill(&WHITE).map_err(PlotError::draw)?;
 
     let legend_left_px = (CHART_MARGIN_PX + Y_LABEL_AREA_PX) as i32;
@@ -113,10 +112,85 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let plot_height = fig.height.saturating_sub(footer_layout.height_px).max(100);
     let (plot_area, footer_area) = root.split_vertically(plot_height);
 
-    let mut builder = ChartBuilder::on(&plot_area);
+    let panels = fig.panel_count();
+    let (plot_x, plot_y) = if panels == 1 {
+        let axes = Axes::plan(fig)?;
+        draw_chart(&plot_area, fig, &axes, Part::Whole)?
+    } else {
+        // Stacked panels share the x axis planned over every series; each
+        // plans its own y axis from what it holds.
+        let x = Axes::plan(fig)?.x;
+        let areas = plot_area.split_evenly((panels, 1));
+        let mut columns = 0..0;
+        let mut rows = (i32::MAX, i32::MIN);
+        for (i, area) in areas.iter().enumerate() {
+            let mut view = fig.panel_view(i);
+            if i == 0 {
+                view.title = fig.title.clone();
+            }
+            let mut axes = Axes::plan(&view)?;
+            axes.x = x.clone();
+            let part = if i + 1 == panels {
+                Part::Bottom
+            } else if i == 0 {
+                Part::Top
+            } else {
+                Part::Middle
+            };
+            let (px, py) = draw_chart(area, &view, &axes, part)?;
+            columns = px;
+            rows = (rows.0.min(py.start), rows.1.max(py.end));
+        }
+        (columns, rows.0..rows.1)
+    };
+    let layout = PixelLayout {
+        plot_x,
+        plot_y,
+        footer_top: plot_height as i32,
+    };
+
+    footer::draw(&footer_area, &footer_layout, legend_left_px)?;
+    root.present().map_err(PlotError::draw)?;
+    Ok(layout)
+}
+
+/// Which part of a figure a chart is: the whole plot, or one of stacked
+/// panels (only the bottom one labels the x axis; only the top one has the title).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Part {
+    Whole,
+    Top,
+    Middle,
+    Bottom,
+}
+
+/// Space above and below a panel that has no x labels, in pixels.
+const PANEL_GAP_PX: u32 = 6;
+
+/// Draws one chart (axes, grid, reference lines, series, frame, bars) into
+/// `area`; returns its plotting rectangle in pixels of the whole image.
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    axes: &Axes,
+    part: Part,
+) -> Result<(std::ops::Range<i32>, std::ops::Range<i32>), PlotError> {
+    let x_labelled = matches!(part, Part::Whole | Part::Bottom);
+    let mut builder = ChartBuilder::on(area);
     builder
-        .margin(CHART_MARGIN_PX)
-        .x_label_area_size(X_LABEL_AREA_PX)
+        .margin_left(CHART_MARGIN_PX)
+        .margin_right(CHART_MARGIN_PX)
+        .margin_top(if matches!(part, Part::Whole | Part::Top) {
+            CHART_MARGIN_PX
+        } else {
+            PANEL_GAP_PX
+        })
+        .margin_bottom(if x_labelled {
+            CHART_MARGIN_PX
+        } else {
+            PANEL_GAP_PX
+        })
+        .x_label_area_size(if x_labelled { X_LABEL_AREA_PX } else { 0 })
         .y_label_area_size(Y_LABEL_AREA_PX)
         .right_y_label_area_size(if axes.right.is_some() {
             Y_LABEL_AREA_PX
@@ -134,19 +208,29 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .set_secondary_coord(spec(&axes.x), spec(right_plan));
     let (plot_x, plot_y) = chart.plotting_area().get_pixel_range();
     let layout = PixelLayout {
-        plot_x,
-        plot_y,
-        footer_top: plot_height as i32,
+        plot_x: plot_x.clone(),
+        plot_y: plot_y.clone(),
+        footer_top: 0,
     };
 
-    let x_formatter = |v: &f64| axes.x.label_of(*v);
+    let x_formatter = |v: &f64| {
+        if x_labelled {
+            axes.x.label_of(*v)
+        } else {
+            String::new()
+        }
+    };
     let left_formatter = |v: &f64| axes.left.label_of(*v);
     let right_formatter = |v: &f64| right_plan.label_of(*v);
     chart
         .configure_mesh()
         .disable_mesh()
         .axis_style(BLACK.stroke_width(1))
-        .x_desc(fig.x_axis.label.as_str())
+        .x_desc(if x_labelled {
+            fig.x_axis.label.as_str()
+        } else {
+            ""
+        })
         .y_desc(fig.y_left.label.as_str())
         .x_label_formatter(&x_formatter)
         .y_label_formatter(&left_formatter)
@@ -177,6 +261,20 @@ pub(crate) fn draw<DB: DrawingBackend>(
         };
     }
 
+    if fig.grid {
+        let grid = style::stroke(style::GRID, 1);
+        let vertical = axes.x.ticks.iter().map(|&x| {
+            let x = axes.x.to_plot(x);
+            PathElement::new(vec![(x, axes.left.lo), (x, axes.left.hi)], grid)
+        });
+        chart.draw_series(vertical).map_err(PlotError::draw)?;
+        let horizontal = axes.left.ticks.iter().map(|&y| {
+            let y = axes.left.to_plot(y);
+            PathElement::new(vec![(axes.x.lo, y), (axes.x.hi, y)], grid)
+        });
+        chart.draw_series(horizontal).map_err(PlotError::draw)?;
+    }
+
     for r in &fig.ref_lines {
         let y = axes.side(r.side).to_plot(r.y);
         let ends = [(axes.x.lo, y), (axes.x.hi, y)];
@@ -204,8 +302,9 @@ pub(crate) fn draw<DB: DrawingBackend>(
             (axes.x.hi - axes.x.lo) / f64::from((layout.plot_x.end - layout.plot_x.start).max(1)),
             (plan.hi - plan.lo) / f64::from((layout.plot_y.end - layout.plot_y.start).max(1)),
         );
+        let width = s.width_px.unwrap_or(style::LINE_WIDTH);
         let inset = match s.style {
-            Style::Line | Style::Dashed => f64::from(style::LINE_WIDTH).div_euclid(2.0) + 0.5,
+            Style::Line | Style::Dashed => f64::from(width).div_euclid(2.0) + 0.5,
             _ => 0.0,
         };
         let rect = Rect {
@@ -215,7 +314,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             y_hi: plan.hi - inset * px_y,
         };
         let points = super::clip::thin(points, rect);
-        let line = style::stroke(s.color, style::LINE_WIDTH);
+        let line = style::stroke(s.color, width);
         let visible = points.iter().copied().filter(|p| rect.contains(*p));
         match s.style {
             Style::Line => {
@@ -250,11 +349,18 @@ pub(crate) fn draw<DB: DrawingBackend>(
             Style::Triangles => draw_on!(
                 s.side,
                 visible.map(|p| EmptyElement::at(p)
-                    + PathElement::new(style::triangle_outline(), style::stroke(s.color, 1)))
+                    + PathElement::new(
+                        style::triangle_outline(marker(s.marker_px, style::TRIANGLE_PX)),
+                        style::stroke(s.color, 1)
+                    ))
             ),
             Style::Points => draw_on!(
                 s.side,
-                visible.map(|p| Circle::new(p, style::POINT_PX, style::color(s.color).filled()))
+                visible.map(|p| Circle::new(
+                    p,
+                    marker(s.marker_px, style::POINT_PX),
+                    style::color(s.color).filled()
+                ))
             ),
         }
     }
@@ -295,9 +401,12 @@ pub(crate) fn draw<DB: DrawingBackend>(
         draw_on!(b.side, std::iter::once(label));
     }
 
-    footer::draw(&footer_area, &footer_layout, legend_left_px)?;
-    root.present().map_err(PlotError::draw)?;
-    Ok(layout)
+    Ok((plot_x, plot_y))
+}
+
+/// A marker size asked for, or the house size.
+fn marker(asked: Option<u32>, default: i32) -> i32 {
+    asked.map_or(default, |px| px as i32)
 }
 
 /// The "on" parts of a dash pattern (`style::DASH_PX` on, `style::GAP_PX`

@@ -18,6 +18,8 @@ pub const DASH_PX: i32 = 9;
 pub const GAP_PX: i32 = 6;
 /// Half-height of the end caps of a delay bar (Figs. 24-26).
 pub const BAR_CAP_PX: i32 = 6;
+/// Grid lines (`grid`), light enough not to compete with the data.
+pub const GRID: Rgb = Rgb(0xdd, 0xdd, 0xdd);
 
 pub fn color(rgb: Rgb) -> RGBColor {
     RGBColor(rgb.0, rgb.1, rgb.2)
@@ -35,7 +37,6 @@ use plotters::style::IntoFont;
 
 /// Pixel offsets of an open triangle's outline around its centre, closed, so
 /// the curve under a measured value stays visible (Figs. 7-30).
-pub fn triangle_outline() -> Vec<(i32, i32)> {
-    let h = TRIANGLE_PX;
+pub fn triangle_outline(h: i32) -> Vec<(i32, i32)> {
     vec![(0, -h), (h, h * 4 / 5), (-h, h * 4 / 5), (0, -h)]
 }

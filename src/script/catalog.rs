@@ -4,6 +4,7 @@
 //! they cannot drift apart (a test checks each entry is callable).
 
 use super::args::{self, fail, RhaiResult};
+use super::plotting as pl;
 use super::sigproc as sp;
 use super::Shared;
 use crate::frames::FrameError;
@@ -691,6 +692,30 @@ pub static COMMANDS: &[Command] = &[
             });
         },
     },
+    pl::PLOT,
+    pl::FIGURE,
+    pl::SERIES,
+    pl::SERIES_RIGHT,
+    pl::SERIES_XY,
+    pl::SPECTRUM,
+    pl::PANEL,
+    pl::COLOR,
+    pl::LINEWIDTH,
+    pl::MARKERSIZE,
+    pl::XLABEL,
+    pl::YLABEL,
+    pl::YLABEL_RIGHT,
+    pl::CAPTION,
+    pl::XRANGE,
+    pl::YRANGE,
+    pl::LOGX,
+    pl::LOGY,
+    pl::GRID,
+    pl::BOUNDS,
+    pl::REFLINE,
+    pl::DELAYBAR,
+    pl::SAVE,
+    pl::POWSPEC,
 ];
 
 fn register_unwrapfr(engine: &mut Engine, shared: &Rc<Shared>) {
@@ -718,16 +743,12 @@ pub fn find(name: &str) -> Option<&'static Command> {
     COMMANDS.iter().find(|c| c.name == name)
 }
 
-/// Every command name, from the table and from the plotting list
-/// (`plotting::PLOT_COMMANDS`, kept apart until the tables are one).
+/// Every command name of the table.
 pub fn command_names() -> impl Iterator<Item = &'static str> {
-    let plot = super::plotting::PLOT_COMMANDS
-        .iter()
-        .map(|(sig, _)| sig.split('(').next().unwrap_or(sig).trim());
-    COMMANDS.iter().map(|c| c.name).chain(plot)
+    COMMANDS.iter().map(|c| c.name)
 }
 
-/// Whether `name` is a command of either list.
+/// Whether `name` is a command of the table.
 pub fn is_command(name: &str) -> bool {
     command_names().any(|n| n == name)
 }
@@ -773,16 +794,6 @@ pub fn markdown() -> String {
             c.signature,
             capitalise(c.summary),
             c.rules
-        ));
-    }
-    out.push_str(&format!("## {}\n\n", Group::Figures.title()));
-    out.push_str(
-        "Registered by `src/script/plotting.rs`; files are written in the output folder.\n\n",
-    );
-    for (signature, summary) in super::plotting::PLOT_COMMANDS {
-        out.push_str(&format!(
-            "### `{signature}`\n\n{}.\n\n",
-            capitalise(summary)
         ));
     }
     out

@@ -152,13 +152,7 @@ fn unknown_function(signature: &str) -> String {
     if let Some(c) = super::catalog::find(name) {
         return format!("`{name}` cannot take ({types}); it is {}", c.signature);
     }
-    let plot_names = super::plotting::PLOT_COMMANDS
-        .iter()
-        .map(|(sig, _)| sig.split('(').next().unwrap_or(sig));
-    let mut near: Vec<(f64, &str)> = super::catalog::COMMANDS
-        .iter()
-        .map(|c| c.name)
-        .chain(plot_names)
+    let mut near: Vec<(f64, &str)> = super::catalog::command_names()
         .map(|n| (strsim::jaro_winkler(name, n), n))
         .filter(|(score, _)| *score > 0.85)
         .collect();

@@ -186,7 +186,6 @@ impl Session {
         let mut engine = Engine::new();
         apply_limits(&mut engine, &options.limits, &shared);
         catalog::register_all(&mut engine, &shared);
-        plotting::register(&mut engine, &shared);
 
         let mut sources = HashMap::new();
         for def in &macro_defs {
