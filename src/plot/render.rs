@@ -263,15 +263,18 @@ fn draw_chart<DB: DrawingBackend>(
 
     if fig.grid {
         let grid = style::stroke(style::GRID, 1);
-        let vertical = axes.x.ticks.iter().map(|&x| {
-            let x = axes.x.to_plot(x);
-            PathElement::new(vec![(x, axes.left.lo), (x, axes.left.hi)], grid)
-        });
+        // Ticks are planned in plot space (log10 of the value on a log axis).
+        let vertical = axes
+            .x
+            .ticks
+            .iter()
+            .map(|&x| PathElement::new(vec![(x, axes.left.lo), (x, axes.left.hi)], grid));
         chart.draw_series(vertical).map_err(PlotError::draw)?;
-        let horizontal = axes.left.ticks.iter().map(|&y| {
-            let y = axes.left.to_plot(y);
-            PathElement::new(vec![(axes.x.lo, y), (axes.x.hi, y)], grid)
-        });
+        let horizontal = axes
+            .left
+            .ticks
+            .iter()
+            .map(|&y| PathElement::new(vec![(axes.x.lo, y), (axes.x.hi, y)], grid));
         chart.draw_series(horizontal).map_err(PlotError::draw)?;
     }
 
