@@ -542,52 +542,7 @@ fn is_incomplete(text: &str) -> bool {
     if text.trim_start().starts_with(':') {
         return false;
     }
-    let mut depth = 0i32;
-    let mut chars = text.chars().peekable();
-    let mut in_block_comment = false;
-    while let Some(c) = chars.next() {
-        if in_block_comment {
-            if c == '*' && chars.peek() == Some(&'/') {
-                chars.next();
-                in_block_comment = false;
-            }
-            continue;
-        }
-        match c {
-            '/' if chars.peek() == Some(&'/') => {
-                // A line comment: skip to the end of the line.
-                for c in chars.by_ref() {
-                    if c == '\n' {
-                        break;
-                    }
-                }
-            }
-            '/' if chars.peek() == Some(&'*') => {
-                chars.next();
-                in_block_comment = true;
-            }
-            '"' | '`' | '\'' => {
-                let quote = c;
-                let mut closed = false;
-                while let Some(s) = chars.next() {
-                    if s == '\\' {
-                        chars.next();
-                    } else if s == quote {
-                        closed = true;
-                        break;
-                    }
-                }
-                // Only a back-tick string may span lines.
-                if !closed && quote == '`' {
-                    return true;
-                }
-            }
-            '(' | '[' | '{' => depth += 1,
-            ')' | ']' | '}' => depth -= 1,
-            _ => {}
-        }
-    }
-    depth > 0 || in_block_comment
+    crate::script::scan::code(text).1.is_unfinished()
 }
 
 #[cfg(test)]

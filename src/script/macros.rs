@@ -190,7 +190,7 @@ fn strip_error(rendered: String) -> String {
 /// a baffling syntax error. Refuse it at load time, naming both places.
 fn check_names_are_not_variables(defs: &[MacroDef]) -> Result<(), String> {
     for other in defs {
-        let words = words_not_called(&other.text);
+        let words = super::scan::words_not_called(&other.text);
         for def in defs {
             if let Some(line) = words.get(def.name.as_str()) {
                 return Err(format!(
@@ -201,61 +201,6 @@ fn check_names_are_not_variables(defs: &[MacroDef]) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// Identifiers in `text` not followed by `(` (variables, parameters), with
-/// the first line each appears on; comments, strings and `.field` names are
-/// skipped.
-fn words_not_called(text: &str) -> std::collections::HashMap<&str, usize> {
-    let mut words = std::collections::HashMap::new();
-    let bytes = text.as_bytes();
-    let (mut i, mut line) = (0, 1);
-    while i < bytes.len() {
-        let c = bytes[i];
-        match c {
-            b'\n' => line += 1,
-            b'/' if bytes.get(i + 1) == Some(&b'/') => {
-                while i < bytes.len() && bytes[i] != b'\n' {
-                    i += 1;
-                }
-                continue;
-            }
-            b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                i += 2;
-                while i + 1 < bytes.len() && !(bytes[i] == b'*' && bytes[i + 1] == b'/') {
-                    line += usize::from(bytes[i] == b'\n');
-                    i += 1;
-                }
-                i += 2;
-                continue;
-            }
-            b'"' | b'`' | b'\'' => {
-                i += 1;
-                while i < bytes.len() && bytes[i] != c {
-                    line += usize::from(bytes[i] == b'\n');
-                    i += if bytes[i] == b'\\' { 2 } else { 1 };
-                }
-            }
-            _ if c.is_ascii_alphabetic() || c == b'_' => {
-                let start = i;
-                while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
-                    i += 1;
-                }
-                let after_dot = start > 0 && bytes[start - 1] == b'.';
-                let mut j = i;
-                while j < bytes.len() && (bytes[j] == b' ' || bytes[j] == b'\t') {
-                    j += 1;
-                }
-                if !after_dot && bytes.get(j) != Some(&b'(') {
-                    words.entry(&text[start..i]).or_insert(line);
-                }
-                continue;
-            }
-            _ => {}
-        }
-        i += 1;
-    }
-    words
 }
 
 /// Macro folders from the environment variable.
@@ -283,7 +228,7 @@ mod tests {
     fn words_not_called_skips_calls_comments_strings_and_fields() {
         let text =
             "// a comment with x\nlet a = frar(63);\nprint(\"b\"); m.c = 1;\n/* d\n */ e [1]";
-        let words = words_not_called(text);
+        let words = crate::script::scan::words_not_called(text);
         assert_eq!(words.get("a"), Some(&2));
         assert_eq!(words.get("e"), Some(&5));
         for absent in ["x", "frar", "print", "b", "c", "d", "comment"] {

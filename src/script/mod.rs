@@ -13,6 +13,7 @@ mod error;
 pub mod macros;
 pub mod paths;
 pub mod plotting;
+pub mod scan;
 mod sigproc;
 pub mod trial;
 
@@ -436,7 +437,7 @@ fn refuse_dotted_macro(
     macros: &[MacroDef],
     sources: &HashMap<String, String>,
 ) -> Result<(), ScriptError> {
-    match find_dotted_macro(text, |name| macros.iter().any(|m| m.name == name)) {
+    match scan::find_dotted_macro(text, |name| macros.iter().any(|m| m.name == name)) {
         None => Ok(()),
         Some((line, column, name)) => Err(ScriptError::syntax_at(
             format!(
@@ -448,101 +449,6 @@ fn refuse_dotted_macro(
             sources,
         )),
     }
-}
-
-/// The line and column (1-based, in characters) of the first `.` or `?.`
-/// that is followed by a macro name, outside strings and comments; `..`
-/// ranges are not dots.
-fn find_dotted_macro(
-    text: &str,
-    is_macro: impl Fn(&str) -> bool,
-) -> Option<(usize, usize, String)> {
-    let chars: Vec<char> = text.chars().collect();
-    // (line, column) of every character, for the report.
-    let mut places = Vec::with_capacity(chars.len());
-    let (mut line, mut column) = (1, 1);
-    for &c in &chars {
-        places.push((line, column));
-        if c == '\n' {
-            line += 1;
-            column = 1;
-        } else {
-            column += 1;
-        }
-    }
-    // Skips a comment starting at `i`, returning the index after it.
-    let skip_comment = |i: usize| -> Option<usize> {
-        match (chars.get(i), chars.get(i + 1)) {
-            (Some('/'), Some('/')) => Some(
-                (i..chars.len())
-                    .find(|&j| chars[j] == '\n')
-                    .unwrap_or(chars.len()),
-            ),
-            (Some('/'), Some('*')) => {
-                let (mut j, mut depth) = (i + 2, 1);
-                while j < chars.len() && depth > 0 {
-                    if chars[j] == '/' && chars.get(j + 1) == Some(&'*') {
-                        depth += 1;
-                        j += 1;
-                    } else if chars[j] == '*' && chars.get(j + 1) == Some(&'/') {
-                        depth -= 1;
-                        j += 1;
-                    }
-                    j += 1;
-                }
-                Some(j)
-            }
-            _ => None,
-        }
-    };
-    let mut i = 0;
-    while i < chars.len() {
-        if let Some(next) = skip_comment(i) {
-            i = next;
-            continue;
-        }
-        match chars[i] {
-            quote @ ('"' | '`' | '\'') => {
-                i += 1;
-                while i < chars.len() && chars[i] != quote {
-                    if chars[i] == '\\' && quote != '`' {
-                        i += 1;
-                    }
-                    i += 1;
-                }
-                i += 1;
-            }
-            '.' if chars.get(i + 1) == Some(&'.') => i += 2,
-            '.' => {
-                let dot = i;
-                let mut j = i + 1;
-                loop {
-                    if let Some(next) = skip_comment(j) {
-                        j = next;
-                    } else if chars.get(j).is_some_and(|c| c.is_whitespace()) {
-                        j += 1;
-                    } else {
-                        break;
-                    }
-                }
-                let start = j;
-                while chars
-                    .get(j)
-                    .is_some_and(|c| c.is_alphanumeric() || *c == '_')
-                {
-                    j += 1;
-                }
-                let word: String = chars[start..j].iter().collect();
-                if !word.is_empty() && is_macro(&word) {
-                    let (line, column) = places[dot];
-                    return Some((line, column, word));
-                }
-                i = dot + 1;
-            }
-            _ => i += 1,
-        }
-    }
-    None
 }
 
 fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
@@ -804,7 +710,7 @@ mod tests {
             ("m(1,n.expt(0,r).l", (1, 6)), // the fuzzer's input, minimised
             ("x.\n  expt(0, 1)[0];", (1, 2)),
         ] {
-            let found = find_dotted_macro(text, is_macro);
+            let found = scan::find_dotted_macro(text, is_macro);
             assert_eq!(found.map(|(l, c, _)| (l, c)), Some(at), "{text}");
         }
         for text in [
@@ -818,7 +724,7 @@ mod tests {
             "let v = 1.5; a.b.c;",
             "accs(1); expt(0, 1);",
         ] {
-            assert_eq!(find_dotted_macro(text, is_macro), None, "{text}");
+            assert_eq!(scan::find_dotted_macro(text, is_macro), None, "{text}");
         }
     }
 
