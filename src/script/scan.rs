@@ -205,9 +205,7 @@ pub fn find_dotted_macro(
             i += 2;
             continue;
         }
-        let Some(start) = (i + 1..code.len()).find(|&j| !code[j].ch.is_whitespace()) else {
-            return None;
-        };
+        let start = (i + 1..code.len()).find(|&j| !code[j].ch.is_whitespace())?;
         let mut j = start;
         while j < code.len()
             && (code[j].ch.is_alphanumeric() || code[j].ch == '_')
