@@ -8,12 +8,29 @@ const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n
 fn paper_writes_every_figure_and_both_reports() {
     let dir = std::env::temp_dir().join(format!("magic-paper-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let report = generate(&PaperOptions {
-        out_dir: dir.clone(),
-        progress: false,
-        threads: 0,
-    })
+    // The library reports its progress by a callback (the CLI draws the bar).
+    let heard = std::sync::Mutex::new(Vec::new());
+    let report = magic::paper::generate_with_progress(
+        &PaperOptions {
+            out_dir: dir.clone(),
+            threads: 0,
+        },
+        &|p| heard.lock().unwrap().push(p),
+    )
     .expect("paper generation succeeds");
+    let heard = heard.into_inner().unwrap();
+    let total = heard[0].total;
+    assert_eq!(heard[0].done, 0);
+    assert_eq!(
+        heard.len(),
+        total + 1,
+        "one call per step and one at the start"
+    );
+    let mut done: Vec<usize> = heard.iter().map(|p| p.done).collect();
+    done.sort();
+    assert_eq!(done, (0..=total).collect::<Vec<_>>());
+    let last = heard.iter().max_by_key(|p| p.done).unwrap();
+    assert_eq!(last.stage, "writing reports");
 
     let want: Vec<u32> = (5..=30).filter(|n| ![6, 18].contains(n)).collect();
     let got: Vec<u32> = report.figures.iter().map(|(n, _)| *n).collect();
@@ -367,7 +384,6 @@ fn report_html_renders_in_a_headless_browser() {
     let _ = std::fs::remove_dir_all(&dir);
     let report = generate(&PaperOptions {
         out_dir: dir.clone(),
-        progress: false,
         threads: 0,
     })
     .expect("paper generation succeeds");

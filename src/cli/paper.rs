@@ -17,11 +17,28 @@ pub struct PaperArgs {
 }
 
 pub fn paper(args: PaperArgs) -> Result<(), String> {
-    let report = crate::paper::generate(&crate::paper::PaperOptions {
+    let options = crate::paper::PaperOptions {
         out_dir: args.out,
-        progress: !args.quiet,
         threads: args.threads,
-    })?;
+    };
+    let report = if args.quiet {
+        crate::paper::generate(&options)?
+    } else {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg}")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_prefix("magic paper");
+        let report = crate::paper::generate_with_progress(&options, &|p| {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+            bar.set_message(p.stage);
+        });
+        bar.finish_and_clear();
+        report?
+    };
     let slowest = report
         .figure_times
         .iter()

@@ -14,7 +14,6 @@ use crate::rig::{SensorKind, TableKind, TrialRecord, TrialSpec, TruthRow};
 use crate::script::{Session, SessionOptions};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 pub use report::{base64_encode, check_summary};
@@ -24,8 +23,6 @@ pub use report::{base64_encode, check_summary};
 pub struct PaperOptions {
     /// Output folder: figures, reports, and the simulated trials under `trials/`.
     pub out_dir: PathBuf,
-    /// Show a progress bar on stderr.
-    pub progress: bool,
     /// Worker threads (0 = the machine's parallelism).
     pub threads: usize,
 }
@@ -34,7 +31,6 @@ impl Default for PaperOptions {
     fn default() -> Self {
         PaperOptions {
             out_dir: PathBuf::from("out/paper"),
-            progress: false,
             threads: 0,
         }
     }
@@ -260,43 +256,47 @@ pub struct PaperReport {
     pub total: Duration,
 }
 
-/// Runs `jobs` on `threads` workers, keeping the order of the results.
+/// How far [`generate_with_progress`] has got: `done` of `total` steps
+/// (trials, then figures, then the reports), and what it is doing now.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    pub stage: &'static str,
+    pub done: usize,
+    pub total: usize,
+}
+
+/// Runs `job` over `items` on the pool, keeping the order of the results;
+/// `tick` after each.
 fn parallel<T: Sync, R: Send>(
+    pool: &rayon::ThreadPool,
     items: &[T],
-    threads: usize,
     job: impl Fn(&T) -> R + Sync,
     tick: impl Fn() + Sync,
 ) -> Vec<R> {
-    let next = Mutex::new(0usize);
-    let results: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
-    std::thread::scope(|scope| {
-        for _ in 0..threads.max(1).min(items.len().max(1)) {
-            scope.spawn(|| loop {
-                let i = {
-                    let mut n = next.lock().expect("no panics hold it");
-                    let i = *n;
-                    *n += 1;
-                    i
-                };
-                if i >= items.len() {
-                    break;
-                }
-                let r = job(&items[i]);
-                results.lock().expect("no panics hold it")[i] = Some(r);
+    use rayon::prelude::*;
+    pool.install(|| {
+        items
+            .par_iter()
+            .map(|item| {
+                let r = job(item);
                 tick();
-            });
-        }
-    });
-    results
-        .into_inner()
-        .expect("no panics hold it")
-        .into_iter()
-        .map(|r| r.expect("every item ran"))
-        .collect()
+                r
+            })
+            .collect()
+    })
 }
 
-/// Simulates every trial, draws Figures 5, 7-17 and 19-30, writes the reports.
+/// [`generate_with_progress`] without a progress display.
 pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
+    generate_with_progress(options, &|_| {})
+}
+
+/// Simulates every trial, draws Figures 5, 7-17 and 19-30, writes the
+/// reports; `on_progress` hears of every step (from the worker threads).
+pub fn generate_with_progress(
+    options: &PaperOptions,
+    on_progress: &(dyn Fn(Progress) + Sync),
+) -> Result<PaperReport, String> {
     let started = Instant::now();
     let out = &options.out_dir;
     std::fs::create_dir_all(out)
@@ -309,32 +309,38 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
     };
     let defs = trials();
     let n_figures = figures::FIGURE_NUMBERS.len();
-    let bar = if options.progress {
-        let bar = indicatif::ProgressBar::new((defs.len() + n_figures + 1) as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg}")
-                .expect("a valid template")
-                .progress_chars("=> "),
-        );
-        bar.set_prefix("magic paper");
-        bar.set_message("simulating trials");
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("paper: cannot start the worker threads: {e}"))?;
+    let total = defs.len() + n_figures + 1;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let step = |stage: &'static str| {
+        let done = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        on_progress(Progress { stage, done, total });
     };
+    on_progress(Progress {
+        stage: "simulating trials",
+        done: 0,
+        total,
+    });
 
-    let results = parallel(&defs, threads, |d| run_trial(d, &trials_dir), || bar.inc(1));
+    let results = parallel(
+        &pool,
+        &defs,
+        |d| run_trial(d, &trials_dir),
+        || step("simulating trials"),
+    );
     let mut trials = BTreeMap::new();
     for r in results {
         let r = r?;
         trials.insert(r.def.key, r);
     }
 
-    bar.set_message("drawing figures");
     let specs = figures::build_all(&trials)?;
     let rendered = parallel(
+        &pool,
         &specs,
-        threads,
         |spec| {
             let t = Instant::now();
             // figNN.png goes into the reports, which carry title and caption
@@ -356,7 +362,7 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
                 });
             (spec.number, path, r, t.elapsed())
         },
-        || bar.inc(1),
+        || step("drawing figures"),
     );
     let mut figures_out = Vec::new();
     let mut figure_times = Vec::new();
@@ -368,12 +374,10 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
         images.push(bytes);
     }
 
-    bar.set_message("writing reports");
     let incidental = incidental_fit::recover_table1(&trials)?;
     let checks = checks::memo_checks(&trials, &incidental)?;
     let (md, html) = report::write(out, &specs, &images, &trials, &incidental, &checks)?;
-    bar.inc(1);
-    bar.finish_and_clear();
+    step("writing reports");
     Ok(PaperReport {
         figures: figures_out,
         report_md: md,
