@@ -16,3 +16,4 @@ pub mod paper;
 pub mod plot;
 pub mod rig;
 pub mod script;
+pub mod sweep;

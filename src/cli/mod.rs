@@ -6,6 +6,7 @@ mod classic;
 mod paper;
 mod repl;
 mod run;
+mod sweep;
 mod trial;
 
 use clap::{Args, Parser, Subcommand};
@@ -41,6 +42,8 @@ enum Command {
     Translate(classic::TranslateArgs),
     /// Run two scripts or macros (either syntax) on one trial; report each frame's largest difference.
     Compare(classic::CompareArgs),
+    /// A Bode sweep on the twin: one trial per table frequency, gain and phase against the model, bode.csv and bode.png.
+    Sweep(sweep::SweepArgs),
 }
 
 #[derive(Args)]
@@ -83,6 +86,7 @@ pub fn main() -> ExitCode {
         Command::Help(args) => help(args),
         Command::Translate(args) => classic::translate(args),
         Command::Compare(args) => classic::compare(args),
+        Command::Sweep(args) => sweep::sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

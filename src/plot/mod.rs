@@ -6,6 +6,7 @@
 //! font, so output is byte-identical on every machine.
 
 mod axis;
+mod bode;
 mod clip;
 mod error;
 mod figure;
@@ -17,6 +18,7 @@ mod render;
 mod style;
 
 pub use axis::format_tick;
+pub use bode::{BodeData, BODE_SIZE};
 pub use error::PlotError;
 pub use figure::{
     Axis, AxisSide, DelayBar, Figure, RefLine, Rgb, Scale, Series, Style, DEFAULT_SIZE, SIZE_LIMITS,

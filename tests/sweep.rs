@@ -1,0 +1,288 @@
+//! `magic sweep` end to end: the Schaevitz inclinometer's points against the
+//! memo's Eqs. 12 and 13 (evaluated here, in closed form) and its Table 1,
+//! the Humphrey pendulum's rising gain below its 3.2 Hz resonance, a sweep's
+//! trial equal to `magic simulate`'s, and bad inputs refused before anything
+//! is written.
+
+use magic::memo::sensors as k;
+use magic::rig::{SensorKind, TableKind, TrialSpec};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const MAGIC: &str = env!("CARGO_BIN_EXE_magic");
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("magic-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn magic(args: &[&str]) -> Output {
+    Command::new(MAGIC).args(args).output().unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// bode.csv's rows as column name → value.
+fn read_bode(path: &Path) -> Vec<BTreeMap<String, f64>> {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(
+        header,
+        [
+            "freq_hz",
+            "gain",
+            "phase_deg",
+            "delay_s",
+            "model_gain",
+            "model_phase_deg",
+            "model_delay_s"
+        ]
+    );
+    reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            header
+                .iter()
+                .cloned()
+                .zip(r.iter().map(|v| v.parse::<f64>().unwrap()))
+                .collect()
+        })
+        .collect()
+}
+
+/// The memo's Eq. 12, G = ω0² / [(ω0² − ω²)² + 4ζ²ω²]^½, and Eq. 13,
+/// τ = atan[2ζω / (ω0² − ω²)] / ω (the angle taken in (0, π)), for a natural
+/// frequency in Hz and a decay rate ζ in 1/s.
+fn eqs_12_13(natural_hz: f64, zeta: f64, f_hz: f64) -> (f64, f64) {
+    let w0 = 2.0 * PI * natural_hz;
+    let w = 2.0 * PI * f_hz;
+    let d = w0 * w0 - w * w;
+    let gain = w0 * w0 / (d * d + 4.0 * zeta * zeta * w * w).sqrt();
+    let mut angle = (2.0 * zeta * w / d).atan();
+    if angle < 0.0 {
+        angle += PI; // past the natural frequency
+    }
+    (gain, angle / w)
+}
+
+/// Every file's bytes under `dir`, by relative path.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let rel = path.strip_prefix(dir).unwrap().to_path_buf();
+                files.insert(rel, std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    files
+}
+
+#[test]
+fn schaevitz_points_follow_eqs_12_and_13_and_the_memos_table_1() {
+    let root = temp("schinc");
+    let out = root.join("schinc");
+    // The memo's Table 1 frequencies, with one below and one well above.
+    let run = magic(&[
+        "sweep",
+        "--sensor",
+        "schinc",
+        "--table",
+        "vert",
+        "--table-hz",
+        "0.05,0.11,0.21,0.31,0.8",
+        "--points",
+        "1024",
+        "--jobs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = text(&run.stdout);
+    assert!(run.status.success(), "{}\n{stdout}", text(&run.stderr));
+    assert!(
+        stdout.contains("freq_hz") && stdout.contains("0.31"),
+        "{stdout}"
+    );
+    let rows = read_bode(&out.join("bode.csv"));
+    assert_eq!(rows.len(), 5);
+    // The memo's Table 1 (Eq. columns): gain and delay at 0.11, 0.21, 0.31 Hz.
+    let table_1 = [(0.11, 0.93, 0.72), (0.21, 0.79, 0.67), (0.31, 0.66, 0.61)];
+    for row in &rows {
+        let f = row["freq_hz"];
+        let (gain, delay) = eqs_12_13(
+            k::SCHAEVITZ_INCLINOMETER_HZ,
+            k::SCHAEVITZ_INCLINOMETER_DECAY_PER_S,
+            f,
+        );
+        assert!(
+            (row["gain"] - gain).abs() <= 0.01,
+            "{f} Hz: gain {} against Eq. 12's {gain}",
+            row["gain"]
+        );
+        assert!(
+            (row["delay_s"] - delay).abs() <= 0.02,
+            "{f} Hz: delay {} s against Eq. 13's {delay} s",
+            row["delay_s"]
+        );
+        assert!((row["delay_s"] + row["phase_deg"].to_radians() / (2.0 * PI * f)).abs() < 1e-4);
+        assert!((row["model_gain"] - gain).abs() < 1e-5, "{row:?}");
+        assert!((row["model_delay_s"] - delay).abs() < 1e-4, "{row:?}");
+        if let Some((_, memo_gain, memo_delay)) = table_1.iter().find(|t| t.0 == f) {
+            // memo.rs chose the decay rate to give the printed table within
+            // 0.015 in gain and 0.016 s in delay (its values are rounded).
+            assert!((row["gain"] - memo_gain).abs() <= 0.02, "{f} Hz: {row:?}");
+            assert!(
+                (row["delay_s"] - memo_delay).abs() <= 0.02,
+                "{f} Hz: {row:?}"
+            );
+        }
+    }
+    let png = std::fs::read(out.join("bode.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    for name in ["f0.050", "f0.110", "f0.210", "f0.310", "f0.800"] {
+        assert!(out.join(name).join("inc.mg2").is_file(), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn humphrey_gain_rises_toward_its_resonance_and_its_trials_equal_simulate() {
+    let root = temp("humino");
+    let out = root.join("humino");
+    let options = magic::sweep::SweepOptions {
+        points: 1024,
+        jobs: 2,
+        ..magic::sweep::SweepOptions::new(vec![0.1, 0.5, 1.0, 1.4], &out)
+    };
+    let sensor = magic::sweep::MemoSensor::new(SensorKind::Humino, TableKind::Vert).unwrap();
+    let sweep = magic::sweep::run(&sensor, &options, &|_| {}).unwrap();
+    let gains: Vec<f64> = sweep.points.iter().map(|p| p.gain).collect();
+    for (p, next) in sweep.points.iter().zip(&gains[1..]) {
+        assert!(
+            *next > p.gain,
+            "the gain must rise toward 3.2 Hz: {gains:?}"
+        );
+    }
+    for p in &sweep.points {
+        // Eq. 12 with damping RATIO 0.3: ζ = 0.3 ω0.
+        let zeta = k::HUMPHREY_INCLINOMETER_DAMPING_RATIO * 2.0 * PI * k::HUMPHREY_INCLINOMETER_HZ;
+        let (gain, delay) = eqs_12_13(k::HUMPHREY_INCLINOMETER_HZ, zeta, p.freq_hz);
+        assert!((p.gain - gain).abs() <= 0.01, "{p:?} against {gain}");
+        assert!(
+            (p.delay_s - delay).abs() <= 0.005,
+            "{p:?} against {delay} s"
+        );
+    }
+    assert!((gains[0] - 1.0).abs() < 0.005, "{gains:?}");
+    assert!(
+        gains[3] > 1.15,
+        "at 1.4 Hz the pendulum overshoots: {gains:?}"
+    );
+
+    // A sweep's trial is the trial `magic simulate` makes with its arguments.
+    let mut spec = TrialSpec::new(SensorKind::Humino, TableKind::Vert, 0.0, 0.5);
+    spec.points = 1024;
+    let single = root.join("single");
+    magic::rig::simulate(&spec, &single, false).unwrap();
+    assert_eq!(snapshot(&single), snapshot(&out.join("f0.500")));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// Runs `magic sweep` with `args` (and --out `out`), expects a refusal
+/// whose message holds every one of `wanted`.
+fn refused(out: &Path, args: &[&str], wanted: &[&str]) {
+    let mut all = vec!["sweep", "--out", out.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let run = magic(&all);
+    let stderr = text(&run.stderr);
+    assert!(!run.status.success(), "{args:?} was accepted");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.starts_with("error:"), "{args:?}: {stderr}");
+    for w in wanted {
+        assert!(stderr.contains(w), "{args:?}: '{w}' missing from: {stderr}");
+    }
+}
+
+#[test]
+fn bad_inputs_are_refused_before_anything_is_written() {
+    let root = temp("bad");
+    let fresh = root.join("never");
+    let schinc = ["--sensor", "schinc", "--points", "256"];
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--table-hz", "0.1,2"], &["--table-hz 2", "1.4"]),
+        (&["--table-hz", ""], &["--table-hz is empty"]),
+        (
+            &["--table-hz", "0.1,abc"],
+            &["item 2", "'abc' is not a number"],
+        ),
+        (&["--table-hz", "0.1,,0.2"], &["item 2 is empty"]),
+        (&["--table-hz", "0"], &["above 0 Hz"]),
+        (&["--table-hz", "0.1,0.1"], &["twice"]),
+        (&["--table-hz", "0.01"], &["cycles", "--points"]),
+        (&["--table-hz", "0.1", "--jobs", "65"], &["--jobs 65"]),
+    ];
+    for (args, wanted) in cases {
+        let mut all = schinc.to_vec();
+        all.extend_from_slice(args);
+        refused(&fresh, &all, wanted);
+        assert!(!fresh.exists(), "{args:?} created the output folder");
+    }
+    refused(
+        &fresh,
+        &["--sensor", "watson", "--table-hz", "0.1"],
+        &["watson", "humino, schinc or gyro"],
+    );
+    refused(
+        &fresh,
+        &[
+            "--sensor",
+            "schinc",
+            "--table",
+            "horiz",
+            "--table-hz",
+            "0.1",
+        ],
+        &["--table vert"],
+    );
+    assert!(!fresh.exists());
+
+    // An output folder that is a trial folder is never written into.
+    let trial = root.join("trial");
+    let mut spec = TrialSpec::new(SensorKind::Schinc, TableKind::Vert, 0.12, 0.2);
+    spec.points = 64;
+    magic::rig::simulate(&spec, &trial, false).unwrap();
+    let before = snapshot(&trial);
+    refused(
+        &trial,
+        &["--sensor", "schinc", "--table-hz", "0.2", "--points", "256"],
+        &["is a trial folder", "inc.mg2"],
+    );
+    assert_eq!(snapshot(&trial), before);
+
+    // An earlier sweep's trials are replaced only with --overwrite.
+    let sweep = root.join("sweep");
+    let args = ["--sensor", "schinc", "--table-hz", "0.2", "--points", "256"];
+    let mut first = vec!["sweep", "--out", sweep.to_str().unwrap()];
+    first.extend_from_slice(&args);
+    assert!(magic(&first).status.success());
+    let before = snapshot(&sweep);
+    refused(&sweep, &args, &["already holds a trial", "--overwrite"]);
+    assert_eq!(snapshot(&sweep), before);
+    first.push("--overwrite");
+    let again = magic(&first);
+    assert!(again.status.success(), "{}", text(&again.stderr));
+    let _ = std::fs::remove_dir_all(&root);
+}
