@@ -121,6 +121,11 @@ impl SweepSensor for MemoSensor {
     }
 
     fn check(&self, table_hz: f64, options: &SweepOptions) -> Result<(), String> {
+        // The options every trial shares first (with the table still), so
+        // an error about them does not blame a frequency.
+        self.spec(0.0, options)
+            .validate()
+            .map_err(|e| format!("error: {e}"))?;
         self.spec(table_hz, options)
             .validate()
             .map_err(|e| format!("error: --table-hz {table_hz}: {e}"))
@@ -331,6 +336,12 @@ pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<Pat
             crate::batch::MAX_JOBS
         ));
     }
+    if !(options.amplitude_deg.is_finite() && options.amplitude_deg > 0.0) {
+        return Err(format!(
+            "error: --amplitude-deg {}: the table must move to be swept; give an amplitude above 0 (at most 45)",
+            options.amplitude_deg
+        ));
+    }
     let record_s = options.points as f64 / crate::memo::SAMPLE_HZ;
     let mut names: Vec<String> = Vec::with_capacity(freqs.len());
     for &f in freqs {
@@ -382,6 +393,16 @@ pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<Pat
             return Err(format!(
                 "error: --out '{}' is a trial folder (it holds {file}); a sweep writes its trials into folders of its own, never into a data folder: give --out a new folder",
                 out.display()
+            ));
+        }
+    }
+    let resolved = crate::script::paths::resolve_lenient(out);
+    if let Some(parent) = resolved.parent().filter(|p| p.is_dir()) {
+        if let Some(file) = recording_in(parent)? {
+            return Err(format!(
+                "error: --out '{}' lies inside the trial folder '{}' (it holds {file}); outputs never go into a data folder: give --out a folder of its own",
+                out.display(),
+                parent.display()
             ));
         }
     }

@@ -230,6 +230,12 @@ fn bad_inputs_are_refused_before_anything_is_written() {
         ),
         (&["--table-hz", "0.1,,0.2"], &["item 2 is empty"]),
         (&["--table-hz", "0"], &["above 0 Hz"]),
+        (&["--table-hz", "-0.1"], &["--table-hz -0.1", "above 0 Hz"]),
+        (
+            &["--table-hz", "0.1", "--amplitude-deg", "0"],
+            &["--amplitude-deg 0"],
+        ),
+        (&["--table-hz", "0.1", "--arm-hz", "5"], &["arm_hz = 5"]),
         (&["--table-hz", "0.1,0.1"], &["twice"]),
         (&["--table-hz", "0.01"], &["cycles", "--points"]),
         (&["--table-hz", "0.1", "--jobs", "65"], &["--jobs 65"]),
@@ -271,6 +277,13 @@ fn bad_inputs_are_refused_before_anything_is_written() {
         &["is a trial folder", "inc.mg2"],
     );
     assert_eq!(snapshot(&trial), before);
+    let inside = trial.join("sweep");
+    refused(
+        &inside,
+        &["--sensor", "schinc", "--table-hz", "0.2", "--points", "256"],
+        &["lies inside the trial folder"],
+    );
+    assert!(!inside.exists());
 
     // An earlier sweep's trials are replaced only with --overwrite.
     let sweep = root.join("sweep");

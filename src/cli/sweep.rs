@@ -16,7 +16,7 @@ pub struct SweepArgs {
     pub table: TableKind,
     /// Table frequencies, Hz, separated by commas (each in 0..=1.4); default
     /// ten log-spaced from 0.02 to 1.4.
-    #[arg(long, value_name = "F1,F2,…")]
+    #[arg(long, value_name = "F1,F2,…", allow_hyphen_values = true)]
     pub table_hz: Option<String>,
     /// Output folder: one trial per frequency under OUT/f<freq>/, bode.csv, bode.png.
     #[arg(long)]
@@ -69,6 +69,8 @@ fn run_sweep(sensor: &dyn SweepSensor, args: &SweepArgs) -> Result<(), String> {
         budget: crate::budget::Budget::unlimited()
             .with_max_bytes(args.max_memory.saturating_mul(1 << 20)),
     };
+    // Refusals first, so a bad command prints only its error.
+    crate::sweep::check(sensor, &options)?;
     if args.arm_hz > 0.0 {
         eprintln!(
             "warning: --arm-hz {}: with the arm turning, the sensor also feels the arm's accelerations (an inclinometer reads φ + atan(ÿ/(g + z̈)), Eq. 13), so the gain against the table angle is not its dynamics alone",
