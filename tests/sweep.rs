@@ -248,6 +248,22 @@ fn bad_inputs_are_refused_before_anything_is_written() {
     }
     refused(
         &fresh,
+        &[
+            "--sensor",
+            "schinc",
+            "--table-hz",
+            "0.1,0.2",
+            "--points",
+            "1000000",
+            "--jobs",
+            "2",
+            "--max-memory",
+            "100",
+        ],
+        &["1000000 points", "--max-memory"],
+    );
+    refused(
+        &fresh,
         &["--sensor", "watson", "--table-hz", "0.1"],
         &["watson", "humino, schinc or gyro"],
     );
@@ -297,5 +313,35 @@ fn bad_inputs_are_refused_before_anything_is_written() {
     first.push("--overwrite");
     let again = magic(&first);
     assert!(again.status.success(), "{}", text(&again.stderr));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn the_number_of_jobs_changes_nothing_in_the_outputs() {
+    let root = temp("jobs");
+    let mut csvs = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = root.join(format!("jobs{jobs}"));
+        let run = magic(&[
+            "sweep",
+            "--sensor",
+            "schinc",
+            "--table-hz",
+            "0.3,0.15",
+            "--points",
+            "256",
+            "--jobs",
+            jobs,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{}", text(&run.stderr));
+        csvs.push(std::fs::read(out.join("bode.csv")).unwrap());
+        // Rows in the order given, not the order the trials finished.
+        let rows = read_bode(&out.join("bode.csv"));
+        assert_eq!(rows[0]["freq_hz"], 0.3);
+        assert_eq!(rows[1]["freq_hz"], 0.15);
+    }
+    assert_eq!(csvs[0], csvs[1]);
     let _ = std::fs::remove_dir_all(&root);
 }
