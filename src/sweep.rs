@@ -559,10 +559,15 @@ pub fn measure(
     };
     let out = fit(reading, "reading")?;
     let inp = fit(input, "true input")?;
-    if inp.amplitude <= 0.0 || !inp.amplitude.is_finite() {
+    // The input's sine must stand above its residual and rounding, or the
+    // ratio is noise over noise.
+    let floor = inp
+        .rms_residual
+        .max(1e-9 * (inp.offset.abs() + inp.amplitude));
+    if !(inp.amplitude.is_finite() && inp.amplitude > floor) {
         return Err(format!(
-            "error: the true input shows no motion at {f_hz} Hz (amplitude {})",
-            inp.amplitude
+            "error: the true input shows no motion at {f_hz} Hz (amplitude {:.3e}, residual {:.3e})",
+            inp.amplitude, inp.rms_residual
         ));
     }
     let phase_deg = wrap_deg((out.phase_rad - inp.phase_rad).to_degrees());
@@ -729,6 +734,57 @@ mod tests {
         let names: Vec<String> = f.iter().map(|&f| trial_name(f)).collect();
         assert_eq!(names[0], "f0.020");
         assert_eq!(names[1], "f0.0321");
+    }
+
+    #[test]
+    fn measure_recovers_a_known_gain_and_lag() {
+        // Input 20 sin(2πft) + 3, reading 0.7·20 sin(2πf(t − 0.4 s)) − 1,
+        // sampled at 3 Hz from t = 5 s.
+        let f = 0.2;
+        let sig = |gain: f64, lag: f64, offset: f64| Signal {
+            values: (0..600)
+                .map(|i| {
+                    let t = 5.0 + i as f64 / 3.0;
+                    offset + gain * 20.0 * (2.0 * PI * f * (t - lag)).sin()
+                })
+                .collect(),
+            sample_hz: 3.0,
+            start_s: 5.0,
+        };
+        let p = measure(
+            &sig(0.7, 0.4, -1.0),
+            &sig(1.0, 0.0, 3.0),
+            f,
+            Complex::new(1.0, 0.0),
+        )
+        .unwrap();
+        assert!((p.gain - 0.7).abs() < 1e-9, "{p:?}");
+        assert!((p.delay_s - 0.4).abs() < 1e-9, "{p:?}");
+        assert!((p.phase_deg + 360.0 * f * 0.4).abs() < 1e-7, "{p:?}");
+        let flat = Signal {
+            values: vec![1.0; 600],
+            sample_hz: 3.0,
+            start_s: 0.0,
+        };
+        let e = measure(&sig(1.0, 0.0, 0.0), &flat, f, Complex::new(1.0, 0.0)).unwrap_err();
+        assert!(e.contains("no motion"), "{e}");
+    }
+
+    #[test]
+    fn the_response_agrees_with_the_oscillators_own_eqs_12_and_13() {
+        for osc in [
+            Oscillator::from_ratio(3.2, 0.3),
+            Oscillator {
+                natural_rad_s: PI,
+                decay_per_s: 3.6,
+            },
+        ] {
+            for f in [0.01, 0.11, 0.5, 1.4, 4.0] {
+                let h = oscillator_response(&osc, f);
+                assert!((h.norm() - osc.gain(f)).abs() < 1e-12);
+                assert!((-h.arg() / (2.0 * PI * f) - osc.delay_s(f)).abs() < 1e-12);
+            }
+        }
     }
 
     #[test]
