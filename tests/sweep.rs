@@ -1,8 +1,8 @@
 //! `magic sweep` end to end: the Schaevitz inclinometer's points against the
 //! memo's Eqs. 12 and 13 (evaluated here, in closed form) and its Table 1,
 //! the Humphrey pendulum's rising gain below its 3.2 Hz resonance, a sweep's
-//! trial equal to `magic simulate`'s, and bad inputs refused before anything
-//! is written.
+//! trial equal to `magic simulate`'s, the sine fits against Welch's H1, and
+//! bad inputs refused before anything is written.
 
 use magic::memo::sensors as k;
 use magic::rig::{SensorKind, TableKind, TrialSpec};
@@ -344,4 +344,29 @@ fn the_number_of_jobs_changes_nothing_in_the_outputs() {
     }
     assert_eq!(csvs[0], csvs[1]);
     let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn the_sine_fits_agree_with_welchs_transfer_function_estimate() {
+    // A second estimator on one trial: H1 = Pxy/Pxx (tfestimate) at a
+    // frequency on a bin centre (0.25 Hz = 8 × 3/96 Hz).
+    let sensor = magic::sweep::MemoSensor::new(SensorKind::Schinc, TableKind::Vert).unwrap();
+    let mut spec = TrialSpec::new(SensorKind::Schinc, TableKind::Vert, 0.0, 0.25);
+    spec.points = 1024;
+    let trial = magic::rig::simulate_in_memory(&spec).unwrap();
+    use magic::sweep::SweepSensor;
+    let (reading, input) = sensor.signals(&trial).unwrap();
+    let point = magic::sweep::measure(&reading, &input, 0.25, sensor.model_response(0.25)).unwrap();
+    let w = magic::dsp::welch::welch(&input.values, Some(&reading.values), 3.0, 96).unwrap();
+    let (gain, phase) = magic::dsp::welch::tfestimate(&w).unwrap();
+    let bin = (0.25 / w.df).round() as usize;
+    assert_eq!(bin, 8);
+    assert!(
+        (gain[bin] - point.gain).abs() < 0.005,
+        "{} against {point:?}",
+        gain[bin]
+    );
+    // tfestimate unwraps from DC through the noise-only bins: compare modulo 360°.
+    let d = (phase[bin] - point.phase_deg).rem_euclid(360.0);
+    assert!(d.min(360.0 - d) < 0.5, "{} against {point:?}", phase[bin]);
 }
