@@ -42,7 +42,7 @@ const MAX_CHANGED_PIXEL_FRACTION: f64 = 0.0001;
 /// The figure kinds of `src/paper/figures.rs`, one golden each: (golden
 /// name, memo figure, the frame that a 1 % change is applied to).
 const GOLDENS: [(&str, u32, i64); 7] = [
-    // One PSD on a log axis.
+    // One PSD on a log axis, its peaks named.
     ("fig05_spectrum", 5, 2),
     // Measured triangles over a calculated curve.
     ("fig07_triangles_over_curve", 7, 56),
@@ -50,8 +50,8 @@ const GOLDENS: [(&str, u32, i64); 7] = [
     ("fig10_two_spectra", 10, 54),
     // Triangles and curve plus a dashed overlay (φ/585).
     ("fig17_dashed_overlay", 17, 54),
-    // A second y axis on the right, with dashed accelerations.
-    ("fig19_dual_axis", 19, 51),
+    // Stacked panels sharing the time axis: rate above, accelerations below.
+    ("fig19_stacked_panels", 19, 51),
     // Log spectra on both axes, the rate ×1000 below 0.132 Hz.
     ("fig20_log_spectrum", 20, 51),
     // Dashed bounds of the true pitch and the Eq. 13 delay bar.
@@ -241,8 +241,8 @@ fn fig17_dashed_overlay() {
 }
 
 #[test]
-fn fig19_dual_axis() {
-    check("fig19_dual_axis");
+fn fig19_stacked_panels() {
+    check("fig19_stacked_panels");
 }
 
 #[test]

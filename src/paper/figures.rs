@@ -4,7 +4,7 @@ use super::TrialResult;
 use crate::dsp::oscillator::Oscillator;
 use crate::dsp::sine_fit::fit_sine;
 use crate::dsp::spectrum::{welch_spectrum, Spectrum, Window};
-use crate::plot::{DelayBar, Figure, RefLine, Rgb, Series};
+use crate::plot::{DelayBar, Figure, Note, RefLine, Rgb, Series};
 use crate::rig::TableKind;
 use crate::script::G;
 use std::collections::BTreeMap;
@@ -406,6 +406,16 @@ pub fn named_peaks(s: &Spectrum, t: &TrialResult) -> Vec<(f64, f64, Option<&'sta
         .collect()
 }
 
+/// Puts each named peak's name above it on the figure (the PSD multiplied
+/// by `scale(f)`, as drawn).
+fn label_peaks(fig: &mut Figure, peaks: &[(f64, f64, Option<&str>)], scale: impl Fn(f64) -> f64) {
+    for (f, psd, name) in peaks {
+        if let Some(name) = name {
+            fig.push_note(Note::new(*f, psd * scale(*f), *name));
+        }
+    }
+}
+
 fn peaks_note(peaks: &[(f64, f64, Option<&str>)]) -> String {
     let mut sorted = peaks.to_vec();
     sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -598,7 +608,7 @@ pub fn build_figure(
         5 => {
             let s = spectrum_of(t, 2)?;
             let (f, p) = psd_series(&s, 1.0);
-            FigureSpec {
+            let mut spec = FigureSpec {
                 number,
                 trials: vec![t.def.key],
                 figure: Figure::new("Figure 5")
@@ -612,7 +622,9 @@ pub fn build_figure(
                         t.def.table_hz,
                         conditions(t)
                     )),
-            }
+            };
+            label_peaks(&mut spec.figure, &named_peaks(&s, t), |_| 1.0);
+            spec
         }
         7 => compare(
             number,
@@ -644,7 +656,7 @@ pub fn build_figure(
             let sc = spectrum_of(t, 26)?;
             let (fm, pm) = psd_series(&sm, 1.0);
             let (fc, pc) = psd_series(&sc, 1.0);
-            FigureSpec {
+            let mut spec = FigureSpec {
                 number,
                 trials: vec![t.def.key],
                 figure: Figure::new("Figure 10")
@@ -661,7 +673,9 @@ pub fn build_figure(
                         peaks_note(&named_peaks(&sm, t)),
                         conditions(t)
                     )),
-            }
+            };
+            label_peaks(&mut spec.figure, &named_peaks(&sm, t), |_| 1.0);
+            spec
         }
         11 => compare(
             number,
@@ -772,16 +786,15 @@ pub fn build_figure(
             );
             let (xv, yv) = win_map(t, 30, |v| v - G);
             let (xa, ya) = win(t, accel);
+            // The accelerations in a panel of their own under the rate,
+            // sharing its time axis (the memo's double axis is hard to read).
             let fig = &mut spec.figure;
-            fig.y_right.label = "Acceleration (m/s²)".into();
-            fig.push_series(
-                Series::dashed("vertical − g (30 − g)", xv, yv)
-                    .on_right()
-                    .with_color(GREY),
-            );
-            fig.push_series(Series::dashed(accel_name, xa, ya).on_right());
+            fig.select_panel(1);
+            fig.set_y_label("Acceleration (m/s²)".into());
+            fig.push_series(Series::dashed("vertical − g (30 − g)", xv, yv).with_color(GREY));
+            fig.push_series(Series::dashed(accel_name, xa, ya));
             fig.caption.push_str(&format!(
-                " Dashed, right scale: the accelerations the sensor sees, vertical specific force less g (frame 30 − g) and fore-aft (frame {accel}); the rate does not follow them."
+                " Lower panel, dashed: the accelerations the sensor sees, vertical specific force less g (frame 30 − g) and fore-aft (frame {accel}); the rate does not follow them."
             ));
             spec
         }
@@ -801,7 +814,7 @@ pub fn build_figure(
                 vec![top, top * 1e-12],
             )
             .with_color(GREY);
-            FigureSpec {
+            let mut spec = FigureSpec {
                 number,
                 trials: vec![t.def.key],
                 figure: Figure::new("Figure 20")
@@ -820,7 +833,15 @@ pub fn build_figure(
                         peaks_note(&named_peaks(&sa, t)),
                         conditions(t)
                     )),
-            }
+            };
+            // Named where drawn: the rate is magnified below the boundary.
+            let magnified = |f: f64| if f < 0.132 { 1000.0 } else { 1.0 };
+            label_peaks(
+                &mut spec.figure,
+                &named_peaks(&spectrum_of(t, 51)?, t),
+                magnified,
+            );
+            spec
         }
         22 | 23 => inclinometer(number, t, "Humphrey inclinometer", None),
         24..=26 => {

@@ -10,7 +10,7 @@ pub enum Style {
     /// Solid curve: calculated values.
     #[default]
     Line,
-    /// Dashed curve: accelerations on the right scale (Fig. 19), true values (Figs. 29-30).
+    /// Dashed curve: accelerations (Fig. 19), true values (Figs. 29-30).
     Dashed,
     /// Open triangles, one per sample: measured values.
     Triangles,
@@ -206,6 +206,28 @@ impl RefLine {
     }
 }
 
+/// A short text at a data point, centred above it: the name of a spectral
+/// peak ("ω", "ν+ω"), drawn against the left axis of its panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Note {
+    pub x: f64,
+    pub y: f64,
+    pub text: String,
+    /// Stacked panel, 0 = top.
+    pub panel: usize,
+}
+
+impl Note {
+    pub fn new(x: f64, y: f64, text: impl Into<String>) -> Self {
+        Note {
+            x,
+            y,
+            text: text.into(),
+            panel: 0,
+        }
+    }
+}
+
 /// One axis: its label (with units), scale and an optional fixed range
 /// (`None` = automatic from the data, with a small margin).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -241,6 +263,7 @@ pub struct Figure {
     pub series: Vec<Series>,
     pub bars: Vec<DelayBar>,
     pub ref_lines: Vec<RefLine>,
+    pub notes: Vec<Note>,
     pub show_legend: bool,
     pub width: u32,
     pub height: u32,
@@ -263,6 +286,7 @@ impl Default for Figure {
             series: Vec::new(),
             bars: Vec::new(),
             ref_lines: Vec::new(),
+            notes: Vec::new(),
             show_legend: true,
             width: DEFAULT_SIZE.0,
             height: DEFAULT_SIZE.1,
@@ -353,6 +377,12 @@ impl Figure {
         self.ref_lines.push(line);
         self
     }
+    /// Adds a note in the current panel.
+    pub fn push_note(&mut self, mut note: Note) -> &mut Self {
+        note.panel = self.current_panel;
+        self.notes.push(note);
+        self
+    }
     /// Adds a delay bar in the current panel.
     pub fn push_bar(&mut self, mut bar: DelayBar) -> &mut Self {
         bar.panel = self.current_panel;
@@ -420,6 +450,12 @@ impl Figure {
                 .ref_lines
                 .iter()
                 .filter(|r| r.panel == panel)
+                .cloned()
+                .collect(),
+            notes: self
+                .notes
+                .iter()
+                .filter(|n| n.panel == panel)
                 .cloned()
                 .collect(),
             show_legend: false,
@@ -498,6 +534,10 @@ impl Figure {
         }
         for (i, r) in self.ref_lines.iter().enumerate() {
             check_parameter(&format!("reference line {i} y"), r.y)?;
+        }
+        for (i, n) in self.notes.iter().enumerate() {
+            check_parameter(&format!("note {i} '{}' x", n.text), n.x)?;
+            check_parameter(&format!("note {i} '{}' y", n.text), n.y)?;
         }
         Ok(())
     }

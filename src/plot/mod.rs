@@ -21,8 +21,8 @@ pub use axis::format_tick;
 pub use bode::{BodeData, BODE_SIZE};
 pub use error::PlotError;
 pub use figure::{
-    cycle_colour, named_colour, Axis, AxisSide, DelayBar, Figure, RefLine, Rgb, Scale, Series,
-    Style, COLOUR_NAMES, DEFAULT_SIZE, MAX_PANELS, NAMED_COLOURS, SIZE_LIMITS,
+    cycle_colour, named_colour, Axis, AxisSide, DelayBar, Figure, Note, RefLine, Rgb, Scale,
+    Series, Style, COLOUR_NAMES, DEFAULT_SIZE, MAX_PANELS, NAMED_COLOURS, SIZE_LIMITS,
 };
 pub use font::{ensure_font_registered, FONT_FAMILY};
 pub use output::Format;

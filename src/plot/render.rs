@@ -12,6 +12,7 @@ use plotters::coord::Shift;
 use plotters::element::{Circle, EmptyElement, PathElement, Rectangle, Text};
 use plotters::prelude::{ChartBuilder, DrawingArea, DrawingBackend, LineSeries};
 use plotters::series::DashedLineSeries;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, BLACK, WHITE};
 
 /// Pixels around the chart and for the tick labels plus axis titles.
@@ -404,6 +405,18 @@ fn draw_chart<DB: DrawingBackend>(
         draw_on!(b.side, std::iter::once(label));
     }
 
+    for n in &fig.notes {
+        let (x, y) = (axes.x.to_plot(n.x), axes.left.to_plot(n.y));
+        // Notes outside the axes (a peak above a fixed range) are left out.
+        if !(axes.x.lo..=axes.x.hi).contains(&x) || !(axes.left.lo..=axes.left.hi).contains(&y) {
+            continue;
+        }
+        let text = style::text(style::LEGEND_PX).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let note = EmptyElement::at((x, y)) + Text::new(n.text.clone(), (0, -4), text);
+        chart
+            .draw_series(std::iter::once(note))
+            .map_err(PlotError::draw)?;
+    }
     Ok((plot_x, plot_y))
 }
 
