@@ -14,6 +14,7 @@ fn paper_writes_every_figure_and_both_reports() {
         &PaperOptions {
             out_dir: dir.clone(),
             threads: 0,
+            svg: true,
         },
         &|p| heard.lock().unwrap().push(p),
     )
@@ -47,6 +48,13 @@ fn paper_writes_every_figure_and_both_reports() {
         assert!(bytes.len() > 1000, "{name} is only {} bytes", bytes.len());
         assert_eq!(bytes[..8], PNG_SIGNATURE, "{name} is not a PNG");
         assert!(md.contains(&format!("]({name})")), "report.md lacks {name}");
+        // --svg: the same figure as vector graphics, its text as text.
+        let svg = std::fs::read_to_string(dir.join(format!("fig{n:02}.svg")))
+            .unwrap_or_else(|e| panic!("fig{n:02}.svg: {e}"));
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<text"),
+            "fig{n:02}.svg"
+        );
         // The report's PNG has no title or caption drawn in (the report
         // carries them, `FigureSpec::for_report`); the standalone one does:
         // same size, different pixels.
@@ -385,6 +393,7 @@ fn report_html_renders_in_a_headless_browser() {
     let report = generate(&PaperOptions {
         out_dir: dir.clone(),
         threads: 0,
+        svg: false,
     })
     .expect("paper generation succeeds");
     let url = format!("file://{}", report.report_html.display());

@@ -14,12 +14,16 @@ pub struct PaperArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Also write each figure as SVG (figNN.svg) beside its PNG, for print.
+    #[arg(long)]
+    svg: bool,
 }
 
 pub fn paper(args: PaperArgs) -> Result<(), String> {
     let options = crate::paper::PaperOptions {
         out_dir: args.out,
         threads: args.threads,
+        svg: args.svg,
     };
     let report = if args.quiet {
         crate::paper::generate(&options)?

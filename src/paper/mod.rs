@@ -25,6 +25,8 @@ pub struct PaperOptions {
     pub out_dir: PathBuf,
     /// Worker threads (0 = the machine's parallelism).
     pub threads: usize,
+    /// Also write each report figure as SVG (figNN.svg), for print.
+    pub svg: bool,
 }
 
 impl Default for PaperOptions {
@@ -32,6 +34,7 @@ impl Default for PaperOptions {
         PaperOptions {
             out_dir: PathBuf::from("out/paper"),
             threads: 0,
+            svg: false,
         }
     }
 }
@@ -358,6 +361,13 @@ pub fn generate_with_progress(
                 .and_then(|bytes| {
                     let full = spec.figure.render_png().map_err(|e| e.to_string())?;
                     write(&captioned, &full)?;
+                    if options.svg {
+                        let svg = spec.for_report().render_svg().map_err(|e| e.to_string())?;
+                        write(
+                            &out.join(format!("fig{:02}.svg", spec.number)),
+                            svg.as_bytes(),
+                        )?;
+                    }
                     Ok(bytes)
                 });
             (spec.number, path, r, t.elapsed())
