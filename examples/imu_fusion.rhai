@@ -21,13 +21,42 @@
 // to bias/kp.
 
 let kp = if is_def_var("kp") { kp } else { 0.02 };      // steady gain, rad/s
-let ki = if is_def_var("ki") { ki } else { 0.0 };       // integral gain, rad/s²
+// The integral term learns the gyro biases; ki = kp² makes the loop a
+// second-order one of natural frequency kp and damping ratio 0.5.
+let ki = if is_def_var("ki") { ki } else { kp * kp };   // integral gain, rad/s²
 let plate = if is_def_var("plate") { table_plate(plate) } else { table_plate() };
 
-// The rig's attitude as the memo computes it, at 3 Hz: frame 6 the pitch
-// (table plus incidental pitch), frame 17 the incidental roll β.
+if plate != 0 {
+    throw "imu_fusion: this example needs a pitching-table trial (plate 0, `--table vert`)";
+}
+
+// The rig's own channels, read as the memo's `schinc` macro reads them on
+// the pitching table (the IMU has no channel of the data system, so the
+// macro's last step, its inclinometer, is left out): frame 2 the table
+// pitch, frame 1 the arm angle delayed like the filtered channels, 63 and
+// 64 the arm-speed coefficients from armfit.
 expt(plate, 0);
-schacc();
+point(1, 2048);
+readi2(2, "phi.mg2");
+let num = examine(2).n - 1;           // the memo drops the last point
+point(1, num);
+multc(2, 1 / 46.346, 2);              // pitch = counts/46.346 − 25.94 (deg)
+addc(2, -25.94, 2);
+readi2(1, "roti.mg2");
+multc(1, -360.0 / 4092, 1);           // θ = 360 − 360 counts/4092 (deg)
+addc(1, 360, 1);
+flyback(1, 1);
+shift(1, 2, 1);                       // the 1 Hz filter's delay, 2/3 s
+read(63, "acoeff");
+read(64, "bcoeff");
+point(1, 8);
+let a = frar(63);
+let b = frar(64);
+point(3, num);
+setto(1, num / 3.0);
+
+// The attitude as `accs` computes it, at 3 Hz: frame 6 the pitch (table
+// plus incidental pitch), frame 17 the incidental roll β.
 point(1, 1);
 read(60, "freq");
 let freq = examine(60).mean;
@@ -185,6 +214,7 @@ caption(f, "Pitching table, arm " + fmt(freq / (2.0 * pie), 3) + " Hz. RMS error
     + fmt(pitch_rms, 3) + "°, accelerometer alone " + fmt(incl_rms, 2) + "°.");
 save(f, "imu_fusion.png");
 writecsv("imu_fusion.csv", [85, 91, 86, 90]);
+writecsv("imu_attitude.csv", [76, 77]);     // the 100 Hz estimates, logger time
 #{
     lag_s: d.lag_s,
     r: d.r,
