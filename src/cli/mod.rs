@@ -41,6 +41,8 @@ enum Command {
     Translate(classic::TranslateArgs),
     /// Run two scripts or macros (either syntax) on one trial; report each frame's largest difference.
     Compare(classic::CompareArgs),
+    /// List the shipped sensor files (for --sensor NAME): name, channels, description.
+    Sensors,
 }
 
 #[derive(Args)]
@@ -83,6 +85,7 @@ pub fn main() -> ExitCode {
         Command::Help(args) => help(args),
         Command::Translate(args) => classic::translate(args),
         Command::Compare(args) => classic::compare(args),
+        Command::Sensors => trial::sensors(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

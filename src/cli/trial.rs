@@ -1,23 +1,46 @@
 //! `magic simulate` and `magic armfit`: make a trial folder, fit its arm speed.
 
-use crate::rig::{self, SensorKind, TableKind, TrialSpec};
+use crate::rig::{self, SensorDef, SensorTrialSpec, TableKind};
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct SimulateArgs {
-    /// The sensor: gyro, watson, humino, schinc or schacc.
-    #[arg(long)]
-    pub sensor: SensorKind,
+    /// A shipped sensor (see `magic sensors`): gyro, watson, humino, schinc,
+    /// schacc or mems_imu; shorthand for its file in sensors/.
+    #[arg(
+        long,
+        required_unless_present = "sensor_file",
+        conflicts_with = "sensor_file"
+    )]
+    pub sensor: Option<String>,
+    /// A sensor description file (TOML, docs/sensor-file.md).
+    #[arg(long, value_name = "FILE")]
+    pub sensor_file: Option<PathBuf>,
     /// The table: horiz (yawing) or vert (pitching).
     #[arg(long)]
     pub table: TableKind,
     /// Mean arm rotation frequency, Hz (the rig: 0.06 to 0.15).
-    #[arg(long)]
-    pub arm_hz: f64,
+    #[arg(
+        long,
+        required_unless_present = "static_rig",
+        conflicts_with = "static_rig"
+    )]
+    pub arm_hz: Option<f64>,
     /// Table drive frequency, Hz.
-    #[arg(long)]
-    pub table_hz: f64,
+    #[arg(
+        long,
+        required_unless_present = "static_rig",
+        conflicts_with = "static_rig"
+    )]
+    pub table_hz: Option<f64>,
+    /// The rig at rest: arm and table still (for noise and bias); give
+    /// --duration-s.
+    #[arg(long = "static", requires = "duration_s")]
+    pub static_rig: bool,
+    /// Length of a --static trial, s (points = 3 × this).
+    #[arg(long, requires = "static_rig", conflicts_with = "points")]
+    pub duration_s: Option<f64>,
     /// Table oscillation amplitude, degrees.
     #[arg(long, default_value_t = 20.0)]
     pub amplitude: f64,
@@ -28,7 +51,8 @@ pub struct SimulateArgs {
     /// which trial.toml can record).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
     pub seed: u64,
-    /// Noise scale: 1 is what the memo's sensors show, 0 none.
+    /// Noise scale: 1 is what the memo's sensors show (and the sensor file's
+    /// own noise), 0 none.
     #[arg(long, default_value_t = 1.0)]
     pub noise: f64,
     /// The trial folder to write.
@@ -39,19 +63,52 @@ pub struct SimulateArgs {
     pub overwrite: bool,
 }
 
+/// The longest --static trial, s (a day: 259 200 rig samples).
+const MAX_STATIC_S: f64 = 86_400.0;
+
 pub fn simulate(args: SimulateArgs) -> Result<(), String> {
-    let spec = TrialSpec {
-        amplitude_deg: args.amplitude,
-        points: args.points,
-        seed: args.seed,
-        noise_scale: args.noise,
-        ..TrialSpec::new(args.sensor, args.table, args.arm_hz, args.table_hz)
+    let (sensor, sensor_file) = match (&args.sensor, &args.sensor_file) {
+        (_, Some(path)) => (
+            SensorDef::read(path).map_err(|e| format!("error: {e}"))?,
+            Some(path.display().to_string()),
+        ),
+        (Some(name), None) => (
+            SensorDef::shipped(name).map_err(|e| format!("error: {e}"))?,
+            None,
+        ),
+        (None, None) => return Err("error: give --sensor NAME or --sensor-file FILE".into()),
     };
-    if let Some(w) = arm_speed_warning(args.arm_hz) {
-        eprintln!("{w}");
-    }
-    let summary =
-        rig::simulate(&spec, &args.out, args.overwrite).map_err(|e| format!("error: {e}"))?;
+    let spec = if args.static_rig {
+        let duration = args.duration_s.unwrap_or(0.0);
+        if !(duration.is_finite() && (16.0 / 3.0..=MAX_STATIC_S).contains(&duration)) {
+            return Err(format!(
+                "error: --duration-s {duration} must lie in 5.34..={MAX_STATIC_S} s (at least 16 samples at 3 Hz)"
+            ));
+        }
+        SensorTrialSpec {
+            sensor_file,
+            amplitude_deg: args.amplitude,
+            seed: args.seed,
+            noise_scale: args.noise,
+            ..SensorTrialSpec::at_rest(sensor, args.table, duration)
+        }
+    } else {
+        let arm_hz = args.arm_hz.unwrap_or(0.0);
+        if let Some(w) = arm_speed_warning(arm_hz) {
+            eprintln!("{w}");
+        }
+        SensorTrialSpec {
+            sensor_file,
+            amplitude_deg: args.amplitude,
+            points: args.points,
+            seed: args.seed,
+            noise_scale: args.noise,
+            ..SensorTrialSpec::new(sensor, args.table, arm_hz, args.table_hz.unwrap_or(0.0))
+        }
+    };
+    let summary = rig::engine::run(&spec)
+        .and_then(|trial| trial.write(&args.out, args.overwrite))
+        .map_err(|e| format!("error: {e}"))?;
     println!(
         "wrote {} ({} points): {}",
         summary.dir.display(),
@@ -64,6 +121,25 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
             summary.flyback_indices.len()
         );
     }
+    Ok(())
+}
+
+/// `magic sensors`: the shipped sensor files.
+pub fn sensors() -> Result<(), String> {
+    println!("{:<9} {:<22} description", "sensor", "channels");
+    for (name, _) in rig::sensor_file::SHIPPED {
+        let def = SensorDef::shipped(name)?;
+        let channels = def
+            .channels
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect::<Vec<_>>()
+            .join(",");
+        println!("{:<9} {:<22} {}", def.name, channels, def.description);
+    }
+    println!(
+        "(files in sensors/; give one with --sensor NAME, or your own with --sensor-file FILE)"
+    );
     Ok(())
 }
 

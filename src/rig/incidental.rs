@@ -35,6 +35,8 @@ pub struct IncidentalMotion {
     pub rx_m: f64,
     /// rz: offset up, m.
     pub rz_m: f64,
+    /// Offset forward, m (0 in the memo's set-ups).
+    pub fore_m: f64,
 }
 
 impl IncidentalMotion {
@@ -64,6 +66,7 @@ impl IncidentalMotion {
             },
             rx_m,
             rz_m,
+            fore_m: 0.0,
         }
     }
 
@@ -80,6 +83,7 @@ impl IncidentalMotion {
             pitch: zero,
             rx_m,
             rz_m,
+            fore_m: 0.0,
         }
     }
 }

@@ -143,7 +143,11 @@ fn table_rotation(table: TableKind, phi_rad: f64) -> [Matrix3<f64>; 2] {
 
 impl RigGeometry {
     fn offset(&self) -> Vector3<f64> {
-        Vector3::new(-self.incidental.rx_m, 0.0, self.incidental.rz_m)
+        Vector3::new(
+            -self.incidental.rx_m,
+            self.incidental.fore_m,
+            self.incidental.rz_m,
+        )
     }
 
     /// Sensor position P(θ), m.

@@ -10,18 +10,24 @@
 
 pub mod arm;
 pub mod calibration;
+pub mod channel;
+pub mod engine;
 /// The memo's numbers, under the name the twin has always used.
 pub use crate::memo as constants;
 pub mod incidental;
 pub mod kinematics;
 pub mod record;
 pub mod rotation;
+pub mod sensor_file;
 pub mod sensors;
 pub mod simulate;
 pub mod spec;
 pub mod table;
+pub mod units;
 
-pub use record::{TrialRecord, TruthRow};
+pub use engine::SensorTrialSpec;
+pub use record::{RecordedSpec, TrialRecord, TruthRow};
+pub use sensor_file::{SensorDef, SensorFileError};
 pub use spec::{SensorKind, TableKind, TrialSpec};
 
 use crate::dsp::DspError;
@@ -60,6 +66,10 @@ pub enum RigError {
     Io(#[from] IoError),
     #[error("signal processing: {0}")]
     Dsp(#[from] DspError),
+    #[error("{0}")]
+    SensorFile(String),
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetError),
 }
 
 /// One channel file's contents.
@@ -76,6 +86,11 @@ pub struct Trial {
     /// roti.mg2, phi.mg2, then the sensor's channels in its macro's order.
     pub channels: Vec<ChannelData>,
     pub truth: Vec<TruthRow>,
+    /// The truth rows' extra FRD columns (record::TRUTH_FRD_HEADER), one per
+    /// row, for sensors with a logger; empty otherwise.
+    pub truth_frd: Vec<[f64; 6]>,
+    /// Text files of the sensor's own logger: (file name, contents).
+    pub logs: Vec<(String, String)>,
 }
 
 /// What [`simulate`] wrote.
@@ -119,7 +134,15 @@ impl Trial {
 
     /// The text of truth.csv.
     pub fn truth_csv(&self) -> String {
-        record::truth_csv(&self.truth)
+        record::truth_csv_with(&self.truth, &self.truth_frd)
+    }
+
+    /// The text of a logger's file, e.g. `trial.log("imu.csv")`.
+    pub fn log(&self, file_name: &str) -> Option<&str> {
+        self.logs
+            .iter()
+            .find(|(n, _)| n == file_name)
+            .map(|(_, t)| t.as_str())
     }
 
     /// Writes the trial folder (created if missing). Refuses a folder that
@@ -128,14 +151,17 @@ impl Trial {
     /// the rig wrote), so no stale channel or coefficient survives.
     pub fn write(&self, dir: &Path, overwrite: bool) -> Result<TrialSummary, RigError> {
         // Every text first: a failure here must leave nothing on disk.
-        let texts = [
+        let mut texts = vec![
             (
-                "limfr",
+                "limfr".to_string(),
                 format!("{}\n", self.record.data_system.arm_encoder_limit),
             ),
-            ("trial.toml", self.trial_toml()?),
-            ("truth.csv", self.truth_csv()),
+            ("trial.toml".to_string(), self.trial_toml()?),
+            ("truth.csv".to_string(), self.truth_csv()),
         ];
+        for (name, text) in &self.logs {
+            texts.push((name.clone(), text.clone()));
+        }
         let mut old_files = Vec::new();
         if dir.exists() {
             let listing = std::fs::read_dir(dir).map_err(|source| RigError::ListDir {
@@ -148,7 +174,8 @@ impl Trial {
                     source,
                 })?;
                 let name = entry.file_name().to_string_lossy().into_owned();
-                if name.ends_with(".mg2") || TRIAL_FILES.contains(&name.as_str()) {
+                let logged = self.logs.iter().any(|(n, _)| *n == name);
+                if name.ends_with(".mg2") || TRIAL_FILES.contains(&name.as_str()) || logged {
                     old_files.push(name);
                 }
             }
@@ -186,7 +213,7 @@ impl Trial {
         }
         for (name, text) in &texts {
             atomic::write(&scratch.path().join(name), text.as_bytes())?;
-            files.push(name.to_string());
+            files.push(name.clone());
         }
         if !dir.exists() {
             let scratch = scratch.keep();

@@ -3,7 +3,7 @@
 //! `truth.csv` (the exact motion at each sample instant).
 
 use super::calibration::Calibration;
-use super::spec::TrialSpec;
+use super::spec::{TableKind, TrialSpec};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -15,7 +15,7 @@ pub const TRIAL_FORMAT: &str = "magic-trial-1";
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
     pub format: String,
-    pub spec: TrialSpec,
+    pub spec: RecordedSpec,
     pub arm: ArmRecord,
     pub table: TableRecord,
     pub incidental: IncidentalRecord,
@@ -25,6 +25,74 @@ pub struct TrialRecord {
     pub flyback: FlybackRecord,
     /// Per channel file: its calibration (as the macro applies it) and noise.
     pub channels: BTreeMap<String, ChannelRecord>,
+    /// The sensor's own logger (sensor files with `to = "logger"` channels).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub logger: Option<LoggerRecord>,
+}
+
+/// trial.toml's `[spec]`: what was asked for. For a memo sensor given by
+/// `--sensor NAME` it is written exactly as before sensor files existed;
+/// `sensor_file` (the path given to `--sensor-file`) and `static = true`
+/// (`--static`) appear only when used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecordedSpec {
+    /// The sensor's name (a memo sensor's, or the sensor file's `name`).
+    pub sensor: String,
+    pub table: TableKind,
+    pub arm_hz: f64,
+    pub table_hz: f64,
+    pub amplitude_deg: f64,
+    pub points: usize,
+    pub seed: u64,
+    pub noise_scale: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor_file: Option<String>,
+    #[serde(default, rename = "static", skip_serializing_if = "std::ops::Not::not")]
+    pub static_rig: bool,
+}
+
+impl From<&TrialSpec> for RecordedSpec {
+    fn from(spec: &TrialSpec) -> Self {
+        RecordedSpec {
+            sensor: spec.sensor.name().to_string(),
+            table: spec.table,
+            arm_hz: spec.arm_hz,
+            table_hz: spec.table_hz,
+            amplitude_deg: spec.amplitude_deg,
+            points: spec.points,
+            seed: spec.seed,
+            noise_scale: spec.noise_scale,
+            sensor_file: None,
+            static_rig: false,
+        }
+    }
+}
+
+/// trial.toml's `[logger]`: the sensor's own logger and its columns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoggerRecord {
+    pub file: String,
+    pub rate_hz: f64,
+    pub bits: u32,
+    /// Logger clock minus rig clock: the logger's t = rig t + this, s.
+    pub clock_offset_s: f64,
+    pub time_column: String,
+    pub samples: usize,
+    pub columns: BTreeMap<String, LoggerColumnRecord>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoggerColumnRecord {
+    pub quantity: String,
+    pub units: String,
+    /// The ± range the logger's bits span, in `units`.
+    pub full_scale: f64,
+    /// One count, in `units` (2·full_scale/2^bits).
+    pub lsb: f64,
+    /// Samples at the ends of the range.
+    pub clipped: usize,
+    /// Samples clamped by the sensor's own saturation.
+    pub saturated: usize,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,6 +131,14 @@ pub struct IncidentalRecord {
     pub pitch_phase_deg: f64,
     pub rx_m: f64,
     pub rz_m: f64,
+    /// Fore offset of the sensor from the shaft, m (sensor files only; 0 for
+    /// the memo's set-ups and then not written).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub fore_m: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -141,17 +217,39 @@ impl TruthRow {
     }
 }
 
+/// The columns truth.csv gains for a sensor file with logger channels: the
+/// sensor's true specific force (m/s²) and rates (deg/s) in its case's
+/// forward-right-down axes, as its imu.csv columns ax..gz would read them
+/// with every error off.
+pub const TRUTH_FRD_HEADER: &str =
+    "sensor_ax_m_s2,sensor_ay_m_s2,sensor_az_m_s2,sensor_gx_deg_s,sensor_gy_deg_s,sensor_gz_deg_s";
+
 /// truth.csv as text (shortest round-trip decimal form: byte-identical runs).
 pub fn truth_csv(rows: &[TruthRow]) -> String {
-    let mut text = String::with_capacity(rows.len() * 200);
+    truth_csv_with(rows, &[])
+}
+
+/// truth.csv with the FRD columns appended when `frd` is not empty (one
+/// entry per row).
+pub fn truth_csv_with(rows: &[TruthRow], frd: &[[f64; 6]]) -> String {
+    let mut text = String::with_capacity(rows.len() * if frd.is_empty() { 200 } else { 320 });
     text.push_str(TRUTH_HEADER);
+    if !frd.is_empty() {
+        text.push(',');
+        text.push_str(TRUTH_FRD_HEADER);
+    }
     text.push('\n');
-    for row in rows {
+    for (k, row) in rows.iter().enumerate() {
         for (i, v) in row.values().iter().enumerate() {
             if i > 0 {
                 text.push(',');
             }
             let _ = write!(text, "{v}");
+        }
+        if let Some(extra) = frd.get(k) {
+            for v in extra {
+                let _ = write!(text, ",{v}");
+            }
         }
         text.push('\n');
     }

@@ -30,18 +30,18 @@ pub const PREROLL_S: f64 = 20.0;
 
 /// Independent random streams, so that e.g. the noise level never changes
 /// the arm's coefficients.
-const STREAM_PARAMETERS: u64 = 1;
-const STREAM_NOISE: u64 = 2;
-const STREAM_FLYBACK: u64 = 3;
+pub(super) const STREAM_PARAMETERS: u64 = 1;
+pub(super) const STREAM_NOISE: u64 = 2;
+pub(super) const STREAM_FLYBACK: u64 = 3;
 
-fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
+pub(super) fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
     rng
 }
 
 /// Standard normal deviate (Box-Muller).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+pub(super) fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
     let u1: f64 = 1.0 - rng.gen::<f64>();
     let u2: f64 = rng.gen::<f64>();
     (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
@@ -49,7 +49,26 @@ fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
 
 /// Draws the per-trial physical parameters from the seed.
 fn draw_parameters(spec: &TrialSpec) -> (ArmSpeedLaw, f64, TableMotion, PlatformError) {
-    let mut rng = rng(spec.seed, STREAM_PARAMETERS);
+    draw_parameters_for(
+        spec.seed,
+        spec.arm_hz,
+        spec.table_hz,
+        spec.amplitude_deg,
+        sensor_consts::GYRO_VERTICAL_ERROR_DEG,
+    )
+}
+
+/// The same draws for any sensor: `vertical_error_deg` bounds the gyro
+/// platform's error (drawn whether or not the sensor has a platform, so the
+/// stream is the same for every sensor).
+pub(super) fn draw_parameters_for(
+    seed: u64,
+    arm_hz: f64,
+    table_hz: f64,
+    amplitude_deg: f64,
+    vertical_error_deg: f64,
+) -> (ArmSpeedLaw, f64, TableMotion, PlatformError) {
+    let mut rng = rng(seed, STREAM_PARAMETERS);
     let mut a = [0.0; ARM_HARMONICS];
     let mut b = [0.0; ARM_HARMONICS];
     for n in 0..ARM_HARMONICS {
@@ -59,20 +78,20 @@ fn draw_parameters(spec: &TrialSpec) -> (ArmSpeedLaw, f64, TableMotion, Platform
         b[n] = rng.gen_range(-bound..bound);
     }
     let arm = ArmSpeedLaw {
-        omega0_rad_s: 2.0 * PI * spec.arm_hz,
+        omega0_rad_s: 2.0 * PI * arm_hz,
         a,
         b,
     };
     let theta_start_rad = rng.gen_range(0.0..2.0 * PI);
     let table = TableMotion {
-        amplitude_deg: spec.amplitude_deg,
-        frequency_hz: spec.table_hz,
+        amplitude_deg,
+        frequency_hz: table_hz,
         phase_deg: rng.gen_range(-180.0..180.0),
         // Fig. 5: one sharp peak; the linkage adds a 1-2 % second harmonic.
         harmonic2_ratio: rng.gen_range(0.01..0.02),
         harmonic2_phase_deg: rng.gen_range(-180.0..180.0),
     };
-    let error_deg = sensor_consts::GYRO_VERTICAL_ERROR_DEG * rng.gen_range(0.5..1.0);
+    let error_deg = vertical_error_deg * rng.gen_range(0.5..1.0);
     let direction: f64 = rng.gen_range(0.0..2.0 * PI);
     let platform = PlatformError {
         pitch_error_deg: error_deg * direction.cos(),
@@ -81,8 +100,17 @@ fn draw_parameters(spec: &TrialSpec) -> (ArmSpeedLaw, f64, TableMotion, Platform
     (arm, theta_start_rad, table, platform)
 }
 
-/// Runs the trial in memory.
+/// Runs the trial in memory: the memo sensor's shipped sensor file through
+/// the sensor-file engine (`rig::engine`), which gives the same bytes as
+/// [`run_builtin`].
 pub fn run(spec: &TrialSpec) -> Result<Trial, RigError> {
+    super::engine::run(&super::engine::SensorTrialSpec::from_spec(spec))
+}
+
+/// The twin's built-in models of the memo's sensors (`rig::sensors`), as
+/// they were before sensor files: the reference the shipped files are
+/// tested against, byte for byte (tests/sensor_files.rs).
+pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
     spec.validate()?;
     let (arm, theta_start_rad, table, platform) = draw_parameters(spec);
     let incidental = IncidentalMotion::for_setup(spec.table, spec.sensor);
@@ -217,10 +245,10 @@ pub fn run(spec: &TrialSpec) -> Result<Trial, RigError> {
         );
     }
 
-    let flyback = plant_flybacks(spec, &mut outputs[0].counts, &arm_angle_deg);
+    let flyback = plant_flybacks(spec.seed, &mut outputs[0].counts, &arm_angle_deg);
     let record = TrialRecord {
         format: TRIAL_FORMAT.to_string(),
-        spec: spec.clone(),
+        spec: spec.into(),
         arm: ArmRecord {
             radius_m: ARM_RADIUS_M,
             omega0_rad_s: arm.omega0_rad_s,
@@ -248,6 +276,7 @@ pub fn run(spec: &TrialSpec) -> Result<Trial, RigError> {
             pitch_phase_deg: incidental.pitch.phase_deg,
             rx_m: incidental.rx_m,
             rz_m: incidental.rz_m,
+            fore_m: incidental.fore_m,
         },
         sensor: sensor.constants(),
         data_system: DataSystemRecord {
@@ -261,11 +290,14 @@ pub fn run(spec: &TrialSpec) -> Result<Trial, RigError> {
         },
         flyback,
         channels: channel_records,
+        logger: None,
     };
     Ok(Trial {
         record,
         channels: outputs,
         truth,
+        truth_frd: Vec::new(),
+        logs: Vec::new(),
     })
 }
 
@@ -299,7 +331,7 @@ fn channel_quantity(file: &str, spec: &TrialSpec) -> (&'static str, &'static str
     }
 }
 
-fn truth_row(
+pub(super) fn truth_row(
     t_s: f64,
     theta_deg: f64,
     phi_rad: f64,
@@ -333,12 +365,12 @@ fn truth_row(
 /// and after the wrap (a sample caught at the very ends would be harmless and
 /// indistinguishable from a good one). About one per 512 samples, never in
 /// the first or last two samples, never adjacent to another.
-fn plant_flybacks(
-    spec: &TrialSpec,
+pub(super) fn plant_flybacks(
+    seed: u64,
     arm_counts: &mut [i16],
     arm_angle_deg: &[f64],
 ) -> FlybackRecord {
-    let mut rng = rng(spec.seed, STREAM_FLYBACK);
+    let mut rng = rng(seed, STREAM_FLYBACK);
     let n = arm_angle_deg.len();
     let wraps: Vec<usize> = (3..n.saturating_sub(3))
         .filter(|&i| arm_angle_deg[i] < arm_angle_deg[i - 1])

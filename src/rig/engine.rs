@@ -1,0 +1,730 @@
+//! A trial of any sensor file (docs/sensor-file.md): the rig's motion at the
+//! internal rate (300 Hz, or a multiple of it that the sensor's logger rate
+//! divides), the encoders and the sensor's rig-recorded channels through the
+//! data system exactly as `rig::simulate` does for the memo's sensors, and
+//! the logger's channels sampled at the logger's own instants from the same
+//! exact kinematics. For the memo's sensors the shipped files give the same
+//! bytes as the built-in models (`simulate::run_builtin`).
+
+use super::calibration::{self, Calibration};
+use super::channel::{body_to_frd, CaseInputs, ChannelDef, Lag, Recording, RunningChannel};
+use super::constants::{
+    ARM_ENCODER_LIMIT, ARM_RADIUS_M, FILTER_CORNER_HZ, FILTER_ORDER, GRAVITY_M_S2, SAMPLE_HZ,
+};
+use super::incidental::IncidentalMotion;
+use super::kinematics::{RigGeometry, SensorMotion, ShaftState};
+use super::record::*;
+use super::rotation::{attitude, body_to_lab};
+use super::sensor_file::{column, Mount, SensorDef};
+use super::simulate::{
+    draw_parameters_for, gaussian, plant_flybacks, rng, truth_row, PREROLL_S, STREAM_NOISE,
+};
+use super::spec::{SensorKind, TableKind, TrialSpec};
+use super::{ChannelData, RigError, Trial};
+use crate::budget::Budget;
+use crate::dsp::butterworth::LowPass;
+use crate::dsp::delay::wrap_deg_360;
+use nalgebra::Vector3;
+use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// Internal steps per 3 Hz sample at the base 300 Hz.
+const BASE_SUBSTEPS: usize = 100;
+/// The highest internal rate a logger may ask for, Hz.
+pub const MAX_INTERNAL_HZ: f64 = 30_000.0;
+/// Random streams of the sensor's own noise: channel i uses BASE + i.
+const STREAM_SENSOR_BASE: u64 = 1000;
+
+/// A trial of a sensor file: the sensor and the options of `magic simulate`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorTrialSpec {
+    pub sensor: SensorDef,
+    /// The path given to `--sensor-file` (recorded in trial.toml), if any.
+    pub sensor_file: Option<String>,
+    pub table: TableKind,
+    pub arm_hz: f64,
+    pub table_hz: f64,
+    pub amplitude_deg: f64,
+    /// Samples per rig channel at 3 Hz.
+    pub points: usize,
+    pub seed: u64,
+    /// Multiplies every noise: the A/D's, and the sensor's white noise and
+    /// bias instability (0 = noise-free, still quantised).
+    pub noise_scale: f64,
+    /// The rig at rest (arm and table still): `--static`.
+    pub static_rig: bool,
+}
+
+impl SensorTrialSpec {
+    /// The defaults of `magic simulate`: 20°, 2048 points, seed 1, noise ×1.
+    pub fn new(sensor: SensorDef, table: TableKind, arm_hz: f64, table_hz: f64) -> Self {
+        SensorTrialSpec {
+            sensor,
+            sensor_file: None,
+            table,
+            arm_hz,
+            table_hz,
+            amplitude_deg: 20.0,
+            points: 2048,
+            seed: 1,
+            noise_scale: 1.0,
+            static_rig: false,
+        }
+    }
+
+    /// The rig at rest for `duration_s` (points = round(3·duration)).
+    pub fn at_rest(sensor: SensorDef, table: TableKind, duration_s: f64) -> Self {
+        SensorTrialSpec {
+            static_rig: true,
+            points: (duration_s * SAMPLE_HZ).round().max(0.0) as usize,
+            ..SensorTrialSpec::new(sensor, table, 0.0, 0.0)
+        }
+    }
+
+    /// A memo sensor's trial through its shipped file.
+    pub fn from_spec(spec: &TrialSpec) -> Self {
+        SensorTrialSpec {
+            sensor: SensorDef::memo(spec.sensor),
+            sensor_file: None,
+            table: spec.table,
+            arm_hz: spec.arm_hz,
+            table_hz: spec.table_hz,
+            amplitude_deg: spec.amplitude_deg,
+            points: spec.points,
+            seed: spec.seed,
+            noise_scale: spec.noise_scale,
+            static_rig: false,
+        }
+    }
+
+    /// The numbers a [`TrialSpec`] checks (its sensor does not matter).
+    pub fn validate(&self) -> Result<(), RigError> {
+        let mut spec = TrialSpec::new(SensorKind::Watson, self.table, self.arm_hz, self.table_hz);
+        spec.amplitude_deg = self.amplitude_deg;
+        spec.points = self.points;
+        spec.noise_scale = self.noise_scale;
+        spec.validate()?;
+        if self.static_rig && (self.arm_hz != 0.0 || self.table_hz != 0.0) {
+            return Err(RigError::InvalidSpec(
+                "a static trial has the arm and the table still (arm_hz = table_hz = 0)".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The length of the record, s: points / 3 Hz.
+    pub fn duration_s(&self) -> f64 {
+        self.points as f64 / SAMPLE_HZ
+    }
+}
+
+/// The internal rate's multiple of 300 Hz for a logger rate (integer Hz):
+/// the smallest m with 300·m a multiple of the rate.
+pub fn internal_multiple(logger_hz: Option<f64>) -> usize {
+    match logger_hz {
+        Some(fs) if fs >= 1.0 => {
+            let fs = fs as u64;
+            let g = gcd(300, fs);
+            (fs / g) as usize
+        }
+        _ => 1,
+    }
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+/// The inputs every channel of the sensor may need, from one motion.
+struct InputMaker {
+    orientation: Option<nalgebra::Matrix3<f64>>,
+    need_force: bool,
+    need_rate: bool,
+    need_accel: bool,
+    platform: Option<(f64, f64, f64)>,
+}
+
+impl InputMaker {
+    fn to_case(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let frd = body_to_frd(v);
+        match &self.orientation {
+            Some(c) => c.transpose() * frd,
+            None => frd,
+        }
+    }
+
+    fn inputs(&self, motion: &SensorMotion) -> CaseInputs {
+        let mut out = CaseInputs::default();
+        if self.need_force {
+            let f = motion.specific_force_strapdown();
+            out.specific_force = self.to_case(&Vector3::new(f.lat, f.fore, f.vert));
+        }
+        if self.need_rate {
+            out.rate_rad_s = self.to_case(&motion.body_rate_rad_s);
+        }
+        if self.need_accel {
+            out.acceleration =
+                self.to_case(&(motion.body_to_lab.transpose() * motion.acceleration_m_s2));
+        }
+        if let Some((pitch_error_deg, roll_error_deg, coupling)) = self.platform {
+            // The gyro package (rig::sensors::SensorModel::gyro_package).
+            let (pitch, _, yaw) = attitude(&motion.body_to_lab);
+            let platform = body_to_lab(
+                yaw,
+                pitch_error_deg.to_radians(),
+                roll_error_deg.to_radians() + coupling * pitch,
+            );
+            let force = platform.transpose() * motion.specific_force_lab();
+            let (gimbal_pitch, gimbal_roll, _) =
+                attitude(&(platform.transpose() * motion.body_to_lab));
+            out.platform_pitch = gimbal_pitch;
+            out.platform_roll = gimbal_roll;
+            out.platform_force = body_to_frd(&force);
+        }
+        out
+    }
+}
+
+/// One logger column being recorded.
+struct LoggerColumn {
+    channel: RunningChannel,
+    lsb: f64,
+    max_count: f64,
+    clipped: usize,
+    last_front: f64,
+}
+
+/// Runs the trial in memory.
+pub fn run(spec: &SensorTrialSpec) -> Result<Trial, RigError> {
+    run_within(spec, &Budget::unlimited())
+}
+
+/// Runs the trial, checking the budget's deadline every 2^16 steps and its
+/// memory ceiling before the large buffers are made.
+pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigError> {
+    spec.validate()?;
+    let def = &spec.sensor;
+    let col = column(spec.table);
+    let vertical_error_deg = def.platform.map_or(0.0, |p| p.vertical_error_deg);
+    let (arm, theta_start_rad, table, platform_error) = draw_parameters_for(
+        spec.seed,
+        spec.arm_hz,
+        spec.table_hz,
+        spec.amplitude_deg,
+        vertical_error_deg,
+    );
+    let placement = def.placement(spec.table);
+    let base = IncidentalMotion::for_setup(spec.table, SensorKind::Watson);
+    let incidental = IncidentalMotion {
+        rx_m: -placement.offset_m[0],
+        fore_m: placement.offset_m[1],
+        rz_m: placement.offset_m[2],
+        ..base
+    };
+    let geometry = RigGeometry {
+        radius_m: ARM_RADIUS_M,
+        incidental,
+        table: spec.table,
+    };
+    let multiple = internal_multiple(def.logger.as_ref().map(|l| l.rate_hz));
+    let substeps = BASE_SUBSTEPS * multiple;
+    let internal_hz = SAMPLE_HZ * substeps as f64;
+    if internal_hz > MAX_INTERNAL_HZ {
+        return Err(RigError::InvalidSpec(format!(
+            "the logger's rate needs an internal rate of {internal_hz} Hz (a multiple of 300 Hz it divides), above {MAX_INTERNAL_HZ} Hz: choose a rate that divides a smaller multiple of 300 Hz"
+        )));
+    }
+    let step_s = 1.0 / internal_hz;
+    let maker = InputMaker {
+        orientation: placement.orientation,
+        need_force: def.channels.iter().any(|c| {
+            use super::channel::Senses::*;
+            matches!(c.senses, SpecificForce | PendulumAngle)
+                || c.cross_axis.is_some()
+                || matches!(
+                    c.g_sensitivity,
+                    Some((_, super::channel::GInput::SpecificForce))
+                )
+        }) || def.logger.is_some(),
+        need_rate: def
+            .channels
+            .iter()
+            .any(|c| c.senses == super::channel::Senses::AngularRate)
+            || def.logger.is_some(),
+        need_accel: def.channels.iter().any(|c| {
+            matches!(
+                c.g_sensitivity,
+                Some((_, super::channel::GInput::Acceleration))
+            )
+        }),
+        platform: def.platform.map(|p| {
+            (
+                platform_error.pitch_error_deg,
+                platform_error.roll_error_deg,
+                p.pitch_to_roll_coupling,
+            )
+        }),
+    };
+
+    // Rig-recorded channels (filtered, 3 Hz) and logger columns.
+    let mut rig_channels = Vec::new();
+    let mut logger_columns = Vec::new();
+    let logger_hz = def.logger.as_ref().map_or(SAMPLE_HZ, |l| l.rate_hz);
+    for (i, ch) in def.channels.iter().enumerate() {
+        let stream = rng(spec.seed, STREAM_SENSOR_BASE + i as u64);
+        match &ch.recording {
+            Recording::Rig { .. } => rig_channels.push(RunningChannel::new(
+                ch,
+                col,
+                internal_hz,
+                internal_hz,
+                spec.noise_scale,
+                stream,
+            )?),
+            Recording::Logger { full_scale, .. } => {
+                let bits = def.logger.as_ref().map_or(16, |l| l.bits);
+                let lsb = 2.0 * full_scale / 2f64.powi(bits as i32);
+                logger_columns.push(LoggerColumn {
+                    channel: RunningChannel::new(
+                        ch,
+                        col,
+                        internal_hz,
+                        logger_hz,
+                        spec.noise_scale,
+                        stream,
+                    )?,
+                    lsb,
+                    max_count: 2f64.powi(bits as i32 - 1),
+                    clipped: 0,
+                    last_front: 0.0,
+                })
+            }
+        }
+    }
+    let stateful_logger = logger_columns.iter().any(|c| c.channel.has_state());
+    let motion_every_step = !rig_channels.is_empty() || stateful_logger;
+
+    // Logger instants: k/fs for k = 0..n, n = round(duration·fs).
+    let logger_samples = def
+        .logger
+        .as_ref()
+        .map_or(0, |l| (spec.duration_s() * l.rate_hz).round() as usize);
+    let logger_stride = def
+        .logger
+        .as_ref()
+        .map_or(1, |l| (internal_hz / l.rate_hz).round() as usize);
+
+    let filtered_count = 1 + rig_channels.len();
+    let bytes = (spec.points as u64) * (filtered_count as u64 + 4) * 8
+        + spec.points as u64 * 200
+        + logger_samples as u64 * (logger_columns.len() as u64 * 12 + 12)
+        + if logger_samples > 0 {
+            spec.points as u64 * 130
+        } else {
+            0
+        };
+    budget.check_bytes("the simulated trial", bytes)?;
+
+    let mut filters = (0..filtered_count)
+        .map(|_| LowPass::new(FILTER_ORDER, FILTER_CORNER_HZ, internal_hz))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut analog = vec![0.0; filtered_count];
+    let mut sampled: Vec<Vec<f64>> = vec![Vec::with_capacity(spec.points); filtered_count];
+    let mut arm_angle_deg = Vec::with_capacity(spec.points);
+    let mut truth = Vec::with_capacity(spec.points);
+    let mut truth_frd = Vec::new();
+    let mut log_text = String::new();
+    let time_decimals = decimals_for(1.0 / logger_hz);
+    let column_decimals: Vec<usize> = logger_columns.iter().map(|c| decimals_for(c.lsb)).collect();
+    if let Some(l) = &def.logger {
+        log_text.reserve(logger_samples * (logger_columns.len() * 11 + 12));
+        log_text.push_str(&l.time_column);
+        for c in &logger_columns {
+            log_text.push(',');
+            log_text.push_str(&c.channel.def.name);
+        }
+        log_text.push('\n');
+    }
+
+    let preroll_steps = (PREROLL_S * internal_hz).round() as usize;
+    let rig_steps = (spec.points - 1) * substeps;
+    let logger_steps = logger_samples.saturating_sub(1) * logger_stride;
+    let total_steps = preroll_steps + rig_steps.max(logger_steps) + 1;
+    let mut theta_rad = theta_start_rad;
+    let mut cached: Option<(ShaftState, SensorMotion, CaseInputs)> = None;
+    let mut logged = 0usize;
+    for step in 0..total_steps {
+        if step & 0xFFFF == 0 {
+            budget.check_time()?;
+        }
+        let t_s = (step as f64 - preroll_steps as f64) * step_s;
+        let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration(theta_rad);
+        let (phi_rad, phi_rate_rad_s, phi_accel_rad_s2) = table.angle_rate_acceleration(t_s);
+        let after_preroll = step >= preroll_steps;
+        let rig_sample = after_preroll
+            && (step - preroll_steps).is_multiple_of(substeps)
+            && (step - preroll_steps) / substeps < spec.points;
+        let logger_sample = after_preroll
+            && logged < logger_samples
+            && (step - preroll_steps).is_multiple_of(logger_stride);
+        let need_motion = motion_every_step || rig_sample || logger_sample;
+        if need_motion {
+            let sensor_phi = match def.mount {
+                Mount::Table => (phi_rad, phi_rate_rad_s, phi_accel_rad_s2),
+                Mount::Bracket => (0.0, 0.0, 0.0),
+            };
+            let state = ShaftState {
+                theta_rad,
+                omega_rad_s,
+                theta_accel_rad_s2,
+                phi_rad: sensor_phi.0,
+                phi_rate_rad_s: sensor_phi.1,
+                phi_accel_rad_s2: sensor_phi.2,
+            };
+            // A rig at rest repeats its state: the same motion, computed once.
+            let fresh = !matches!(&cached, Some((s, _, _)) if *s == state);
+            if fresh {
+                let motion = geometry.motion(&state);
+                let inputs = maker.inputs(&motion);
+                cached = Some((state, motion, inputs));
+            }
+            let (_, motion, inputs) = cached.as_ref().expect("set above");
+            analog[0] = phi_rad.to_degrees();
+            for (value, ch) in analog[1..].iter_mut().zip(rig_channels.iter_mut()) {
+                let front = ch.front(inputs);
+                *value = ch.errors(front);
+            }
+            if stateful_logger {
+                for c in logger_columns.iter_mut().filter(|c| c.channel.has_state()) {
+                    c.last_front = c.channel.front(inputs);
+                }
+            }
+            for (value, filter) in analog.iter_mut().zip(filters.iter_mut()) {
+                *value = filter.step(*value);
+            }
+            if rig_sample {
+                for (column, value) in sampled.iter_mut().zip(&analog) {
+                    column.push(*value);
+                }
+                let theta_deg = wrap_deg_360(theta_rad.to_degrees());
+                arm_angle_deg.push(theta_deg);
+                truth.push(truth_row(t_s, theta_deg, phi_rad, motion));
+                if def.logger.is_some() {
+                    let f = inputs.specific_force;
+                    let w = inputs.rate_rad_s;
+                    truth_frd.push([
+                        f.x,
+                        f.y,
+                        f.z,
+                        w.x.to_degrees(),
+                        w.y.to_degrees(),
+                        w.z.to_degrees(),
+                    ]);
+                }
+            }
+            if logger_sample {
+                let l = def.logger.as_ref().expect("logger samples need a logger");
+                let t_logger = logged as f64 / l.rate_hz + l.clock_offset_s;
+                let _ = write!(log_text, "{t_logger:.time_decimals$}");
+                for (c, &dec) in logger_columns.iter_mut().zip(&column_decimals) {
+                    let front = if c.channel.has_state() {
+                        c.last_front
+                    } else {
+                        c.channel.front(inputs)
+                    };
+                    let reading = c.channel.errors(front);
+                    let mut count = (reading / c.lsb).round();
+                    if count < -c.max_count || count > c.max_count - 1.0 {
+                        c.clipped += 1;
+                        count = count.clamp(-c.max_count, c.max_count - 1.0);
+                    }
+                    let _ = write!(log_text, ",{:.dec$}", count * c.lsb);
+                }
+                log_text.push('\n');
+                logged += 1;
+            }
+        } else {
+            analog[0] = phi_rad.to_degrees();
+            for (value, filter) in analog.iter_mut().zip(filters.iter_mut()) {
+                *value = filter.step(*value);
+            }
+        }
+        theta_rad = arm.rk4_step_from(theta_rad, omega_rad_s, step_s);
+    }
+
+    // White noise at the A/D, then quantisation through each calibration.
+    let mut noise_rng = rng(spec.seed, STREAM_NOISE);
+    let mut channel_records = BTreeMap::new();
+    let mut outputs = Vec::new();
+    let mut quantise = |file: &str,
+                        quantity: &str,
+                        units: &str,
+                        filtered: bool,
+                        cal: Calibration,
+                        values: &[f64],
+                        noise_rms: f64,
+                        rng: &mut ChaCha8Rng| {
+        let counts_f: Vec<f64> = values
+            .iter()
+            .map(|&v| {
+                let noisy = if noise_rms > 0.0 {
+                    v + noise_rms * gaussian(rng)
+                } else {
+                    v
+                };
+                cal.to_counts(noisy)
+            })
+            .collect();
+        let clipped = counts_f
+            .iter()
+            .filter(|c| c.round() < i16::MIN as f64 || c.round() > i16::MAX as f64)
+            .count();
+        channel_records.insert(
+            file.to_string(),
+            ChannelRecord {
+                quantity: quantity.to_string(),
+                units: units.to_string(),
+                filtered,
+                calibration: cal,
+                noise_rms,
+                clipped,
+            },
+        );
+        outputs.push(ChannelData {
+            file_name: file.to_string(),
+            counts: crate::io::mg2::to_counts(&counts_f),
+        });
+    };
+    quantise(
+        "roti.mg2",
+        "arm angle θ (unfiltered)",
+        "deg",
+        false,
+        calibration::ARM_ANGLE,
+        &arm_angle_deg,
+        0.0,
+        &mut noise_rng,
+    );
+    quantise(
+        "phi.mg2",
+        "table angle φ",
+        "deg",
+        true,
+        def.phi_calibration[col],
+        &sampled[0],
+        0.0,
+        &mut noise_rng,
+    );
+    for (ch, values) in rig_channels.iter().zip(&sampled[1..]) {
+        if let Recording::Rig {
+            file,
+            calibration,
+            adc_noise_rms,
+            quantity,
+        } = &ch.def.recording
+        {
+            quantise(
+                file,
+                quantity,
+                ch.def.senses.units(),
+                true,
+                *calibration,
+                values,
+                adc_noise_rms * spec.noise_scale,
+                &mut noise_rng,
+            );
+        }
+    }
+
+    let flyback = plant_flybacks(spec.seed, &mut outputs[0].counts, &arm_angle_deg);
+    let logger = def.logger.as_ref().map(|l| LoggerRecord {
+        file: l.file.clone(),
+        rate_hz: l.rate_hz,
+        bits: l.bits,
+        clock_offset_s: l.clock_offset_s,
+        time_column: l.time_column.clone(),
+        samples: logged,
+        columns: logger_columns
+            .iter()
+            .map(|c| {
+                let (full_scale, quantity) = match &c.channel.def.recording {
+                    Recording::Logger {
+                        full_scale,
+                        quantity,
+                    } => (*full_scale, quantity.clone()),
+                    Recording::Rig { quantity, .. } => (0.0, quantity.clone()),
+                };
+                (
+                    c.channel.def.name.clone(),
+                    LoggerColumnRecord {
+                        quantity,
+                        units: c.channel.def.senses.units().to_string(),
+                        full_scale,
+                        lsb: c.lsb,
+                        clipped: c.clipped,
+                        saturated: c.channel.saturated,
+                    },
+                )
+            })
+            .collect(),
+    });
+    let record = TrialRecord {
+        format: TRIAL_FORMAT.to_string(),
+        spec: RecordedSpec {
+            sensor: def.name.clone(),
+            table: spec.table,
+            arm_hz: spec.arm_hz,
+            table_hz: spec.table_hz,
+            amplitude_deg: spec.amplitude_deg,
+            points: spec.points,
+            seed: spec.seed,
+            noise_scale: spec.noise_scale,
+            sensor_file: spec.sensor_file.clone(),
+            static_rig: spec.static_rig,
+        },
+        arm: ArmRecord {
+            radius_m: ARM_RADIUS_M,
+            omega0_rad_s: arm.omega0_rad_s,
+            theta_start_deg: theta_start_rad.to_degrees(),
+            theta_first_sample_deg: arm_angle_deg[0],
+            a: arm.a.to_vec(),
+            b: arm.b.to_vec(),
+        },
+        table: TableRecord {
+            amplitude_deg: table.amplitude_deg,
+            frequency_hz: table.frequency_hz,
+            phase_deg: table.phase_deg,
+            harmonic2_ratio: table.harmonic2_ratio,
+            harmonic2_phase_deg: table.harmonic2_phase_deg,
+        },
+        incidental: IncidentalRecord {
+            yaw_mean_rad: incidental.yaw.mean_rad,
+            yaw_amp_rad: incidental.yaw.amp_rad,
+            yaw_phase_deg: incidental.yaw.phase_deg,
+            roll_mean_rad: incidental.roll.mean_rad,
+            roll_amp_rad: incidental.roll.amp_rad,
+            roll_phase_deg: incidental.roll.phase_deg,
+            pitch_mean_rad: incidental.pitch.mean_rad,
+            pitch_amp_rad: incidental.pitch.amp_rad,
+            pitch_phase_deg: incidental.pitch.phase_deg,
+            rx_m: incidental.rx_m,
+            rz_m: incidental.rz_m,
+            fore_m: incidental.fore_m,
+        },
+        sensor: sensor_constants(def, platform_error),
+        data_system: DataSystemRecord {
+            sample_hz: SAMPLE_HZ,
+            internal_hz,
+            preroll_s: PREROLL_S,
+            filter_order: FILTER_ORDER,
+            filter_corner_hz: FILTER_CORNER_HZ,
+            arm_encoder_limit: ARM_ENCODER_LIMIT,
+            gravity_m_s2: GRAVITY_M_S2,
+        },
+        flyback,
+        channels: channel_records,
+        logger,
+    };
+    let logs = match &def.logger {
+        Some(l) => vec![(l.file.clone(), log_text)],
+        None => Vec::new(),
+    };
+    Ok(Trial {
+        record,
+        channels: outputs,
+        truth,
+        truth_frd,
+        logs,
+    })
+}
+
+/// Decimals that print a multiple of `step` with three digits to spare, so
+/// value/step rounds back to the logger's count.
+fn decimals_for(step: f64) -> usize {
+    ((-step.log10()).ceil().max(0.0) as usize + 3).min(17)
+}
+
+/// trial.toml's `[sensor]`: the sensor's true constants. A one-channel
+/// sensor's keys are bare (as the memo's sensors always wrote them);
+/// several channels' are prefixed `NAME.`. The platform's are bare.
+pub fn sensor_constants(
+    def: &SensorDef,
+    platform_error: super::sensors::PlatformError,
+) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    let single = def.channels.len() == 1;
+    for ch in &def.channels {
+        let key = |k: &str| {
+            if single {
+                k.to_string()
+            } else {
+                format!("{}.{k}", ch.name)
+            }
+        };
+        channel_constants(ch, &mut |k, v| {
+            out.insert(key(k), v);
+        });
+    }
+    if let Some(p) = &def.platform {
+        out.insert(
+            "platform_pitch_error_deg".into(),
+            platform_error.pitch_error_deg,
+        );
+        out.insert(
+            "platform_roll_error_deg".into(),
+            platform_error.roll_error_deg,
+        );
+        out.insert("pitch_to_roll_coupling".into(), p.pitch_to_roll_coupling);
+    }
+    out
+}
+
+fn channel_constants(ch: &ChannelDef, put: &mut dyn FnMut(&str, f64)) {
+    match ch.dynamics.lag {
+        Lag::SecondOrder(osc) => {
+            put("natural_rad_s", osc.natural_rad_s);
+            put("decay_per_s", osc.decay_per_s);
+        }
+        Lag::FirstOrder { tau_s } => put("tau_s", tau_s),
+        Lag::None => {}
+    }
+    if ch.dynamics.delay_s != 0.0 {
+        put("delay_s", ch.dynamics.delay_s);
+    }
+    if let Some(s) = &ch.scale {
+        put(&format!("true_{}", s.key), s.true_value);
+        put(&format!("nominal_{}", s.key), s.nominal);
+    }
+    if let Some((g, input)) = &ch.g_sensitivity {
+        let name = match input {
+            super::channel::GInput::Acceleration => "accel_leak_deg_s_per_m_s2",
+            super::channel::GInput::SpecificForce => "g_sensitivity_deg_s_per_m_s2",
+        };
+        put(name, g.value);
+    }
+    let u = ch.senses.units().replace('/', "_");
+    for (name, v) in [
+        ("scale_error", ch.scale_error),
+        ("misalignment_rad", ch.misalignment_rad),
+        ("cross_axis", ch.cross_axis.map_or(0.0, |c| c.value)),
+    ] {
+        if v != 0.0 {
+            put(name, v);
+        }
+    }
+    for (name, v) in [
+        (format!("bias_{u}"), ch.bias),
+        (format!("bias_instability_{u}"), ch.bias_instability),
+        (format!("white_density_{u}_sqrt_s"), ch.white_density),
+        (format!("saturation_{u}"), ch.saturation.unwrap_or(0.0)),
+    ] {
+        if v != 0.0 {
+            put(&name, v);
+        }
+    }
+}
