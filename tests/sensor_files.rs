@@ -6,7 +6,7 @@
 
 use magic::rig::engine::{self, SensorTrialSpec};
 use magic::rig::simulate::run_builtin;
-use magic::rig::{SensorKind, TableKind, Trial, TrialSpec};
+use magic::rig::{SensorDef, SensorKind, TableKind, Trial, TrialSpec};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -161,4 +161,561 @@ fn magic_sensors_lists_the_shipped_files() {
     }
     assert!(text.contains("ax,ay,az,gx,gy,gz"), "{text}");
     assert!(text.contains("pit,roll,faac,laac,vacc"), "{text}");
+}
+
+// ---- the strapdown IMU ------------------------------------------------------
+
+/// A one-logger IMU file with the given channel blocks (FRD axes).
+fn imu_text(bits: u32, channels: &str) -> String {
+    format!(
+        r#"name = "test_imu"
+description = "test IMU"
+
+[mounting]
+on = "table"
+horiz = {{ offset_m = {{ starboard = -0.148, fore = 0.0, up = -0.005 }} }}
+vert = {{ offset_m = {{ starboard = -0.147, fore = 0.0, up = -0.112 }} }}
+
+[encoders]
+phi_calibration = {{ horiz = "watson", vert = "schinc" }}
+
+[logger]
+file = "imu.csv"
+rate_hz = 100
+bits = {bits}
+clock_offset_s = 0.37
+time_column = "t"
+{channels}"#
+    )
+}
+
+fn channel(name: &str, senses: &str, axis: &str, full_scale: &str, extra: &str) -> String {
+    format!(
+        "\n[[channels]]\nname = \"{name}\"\nsenses = \"{senses}\"\naxis = {axis}\n{extra}\nrecord = {{ to = \"logger\", full_scale = \"{full_scale}\", quantity = \"{name}\" }}\n"
+    )
+}
+
+/// The six ideal channels, 32-bit over ±2 g and ±30 deg/s.
+fn ideal_channels() -> String {
+    let mut s = String::new();
+    for (n, a) in [
+        ("ax", "[1.0, 0.0, 0.0]"),
+        ("ay", "[0.0, 1.0, 0.0]"),
+        ("az", "[0.0, 0.0, 1.0]"),
+    ] {
+        s += &channel(n, "specific_force", a, "2 g", "");
+    }
+    for (n, a) in [
+        ("gx", "[1.0, 0.0, 0.0]"),
+        ("gy", "[0.0, 1.0, 0.0]"),
+        ("gz", "[0.0, 0.0, 1.0]"),
+    ] {
+        s += &channel(n, "angular_rate", a, "30 deg/s", "");
+    }
+    s
+}
+
+fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn toml_f64(t: &toml::Table, section: &str, key: &str) -> f64 {
+    t[section][key].as_float().unwrap()
+}
+
+fn rot(axis: usize, a: f64) -> [[f64; 3]; 3] {
+    let (s, c) = a.sin_cos();
+    match axis {
+        0 => [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
+        1 => [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+        _ => [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+    }
+}
+
+fn mul(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut m = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            m[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    m
+}
+
+/// Arm still, table pitching: the IMU reads φ̇ about its right axis and
+/// nothing about the others, and g turned by the bracket's (constant)
+/// incidental tilt and then by φ about the right axis — in closed form from
+/// the angles trial.toml records, not from the twin's kinematics.
+#[test]
+fn an_ideal_imu_on_a_pitching_table_reads_the_closed_form() {
+    let def = SensorDef::parse(&imu_text(32, &ideal_channels()), "ideal.toml").unwrap();
+    let mut spec = SensorTrialSpec::new(def, TableKind::Vert, 0.0, 0.2);
+    spec.points = 120;
+    spec.seed = 3;
+    let trial = engine::run(&spec).unwrap();
+    let record: toml::Table = trial.trial_toml().unwrap().parse().unwrap();
+    let g = toml_f64(&record, "data_system", "gravity_m_s2");
+    // The incidental rotation B = Rz(−α) Rx(γ) Ry(−β) at the still arm's θ.
+    let theta = toml_f64(&record, "arm", "theta_start_deg").to_radians();
+    let inc = |name: &str| {
+        toml_f64(&record, "incidental", &format!("{name}_mean_rad"))
+            + toml_f64(&record, "incidental", &format!("{name}_amp_rad"))
+                * (theta
+                    - toml_f64(&record, "incidental", &format!("{name}_phase_deg")).to_radians())
+                .sin()
+    };
+    let b = mul(
+        mul(rot(2, -inc("yaw")), rot(0, inc("pitch"))),
+        rot(1, -inc("roll")),
+    );
+    // u = Bᵀ g ẑ: the force in the table's axes before it pitches.
+    let u = [b[2][0] * g, b[2][1] * g, b[2][2] * g];
+    let amp = toml_f64(&record, "table", "amplitude_deg").to_radians();
+    let w = 2.0 * std::f64::consts::PI * toml_f64(&record, "table", "frequency_hz");
+    let p1 = toml_f64(&record, "table", "phase_deg").to_radians();
+    let h = toml_f64(&record, "table", "harmonic2_ratio");
+    let p2 = toml_f64(&record, "table", "harmonic2_phase_deg").to_radians();
+    let (header, rows) = parse_csv(trial.log("imu.csv").unwrap());
+    assert_eq!(header, ["t", "ax", "ay", "az", "gx", "gy", "gz"]);
+    assert_eq!(rows.len(), 4000, "120 points at 3 Hz = 40 s at 100 Hz");
+    let mut worst = [0.0f64; 6];
+    let mut peak_rate = 0.0f64;
+    for (k, row) in rows.iter().enumerate() {
+        let t = k as f64 / 100.0;
+        assert!((row[0] - (t + 0.37)).abs() < 1e-9, "logger clock at {k}");
+        let phi = amp * ((w * t + p1).sin() + h * (2.0 * w * t + p2).sin());
+        let phi_rate = amp * w * ((w * t + p1).cos() + 2.0 * h * (2.0 * w * t + p2).cos());
+        let (s, c) = phi.sin_cos();
+        // Body (x starboard, y fore, z up) after Rx(φ)ᵀ, then FRD = (y, x, −z).
+        let f_body = [u[0], c * u[1] + s * u[2], -s * u[1] + c * u[2]];
+        let want = [
+            f_body[1],
+            f_body[0],
+            -f_body[2],
+            0.0,
+            phi_rate.to_degrees(),
+            0.0,
+        ];
+        peak_rate = peak_rate.max(phi_rate.to_degrees().abs());
+        for i in 0..6 {
+            worst[i] = worst[i].max((row[i + 1] - want[i]).abs());
+        }
+    }
+    eprintln!("worst errors {worst:?}, g {g}, peak rate {peak_rate}");
+    for (i, err) in worst.iter().enumerate() {
+        let scale = if i < 3 { g } else { peak_rate };
+        assert!(
+            err / scale <= 1e-9,
+            "column {} off by {err} ({:e} relative)",
+            header[i + 1],
+            err / scale
+        );
+    }
+    // At rest and level the down axis reads −g; here |f| = g throughout.
+    let r = &rows[0];
+    assert!(((r[1] * r[1] + r[2] * r[2] + r[3] * r[3]).sqrt() - g).abs() < 1e-8);
+}
+
+/// Arm turning and table pitching: imu.csv and truth.csv's FRD columns
+/// equal the twin's kinematics API evaluated at the logger's instants (θ
+/// integrated from trial.toml's arm law with the documented 300 Hz RK4).
+#[test]
+fn an_ideal_imu_on_the_turning_arm_reads_the_kinematics_at_its_instants() {
+    use magic::rig::arm::ArmSpeedLaw;
+    use magic::rig::incidental::IncidentalMotion;
+    use magic::rig::kinematics::{RigGeometry, ShaftState};
+    use magic::rig::table::TableMotion;
+    let mut channels = String::new();
+    for (n, a) in [
+        ("ax", "[1.0, 0.0, 0.0]"),
+        ("ay", "[0.0, 1.0, 0.0]"),
+        ("az", "[0.0, 0.0, 1.0]"),
+    ] {
+        channels += &channel(n, "specific_force", a, "2 g", "");
+    }
+    for (n, a) in [
+        ("gx", "[1.0, 0.0, 0.0]"),
+        ("gy", "[0.0, 1.0, 0.0]"),
+        ("gz", "[0.0, 0.0, 1.0]"),
+    ] {
+        channels += &channel(n, "angular_rate", a, "90 deg/s", "");
+    }
+    let def = SensorDef::parse(&imu_text(32, &channels), "ideal.toml").unwrap();
+    let mut spec = SensorTrialSpec::new(def, TableKind::Vert, 0.16, 0.2);
+    spec.points = 90;
+    let trial = engine::run(&spec).unwrap();
+    let rec = &trial.record;
+    let mut a = [0.0; 8];
+    let mut b = [0.0; 8];
+    a.copy_from_slice(&rec.arm.a);
+    b.copy_from_slice(&rec.arm.b);
+    let law = ArmSpeedLaw {
+        omega0_rad_s: rec.arm.omega0_rad_s,
+        a,
+        b,
+    };
+    let table = TableMotion {
+        amplitude_deg: rec.table.amplitude_deg,
+        frequency_hz: rec.table.frequency_hz,
+        phase_deg: rec.table.phase_deg,
+        harmonic2_ratio: rec.table.harmonic2_ratio,
+        harmonic2_phase_deg: rec.table.harmonic2_phase_deg,
+    };
+    let geometry = RigGeometry {
+        radius_m: rec.arm.radius_m,
+        incidental: IncidentalMotion {
+            rx_m: rec.incidental.rx_m,
+            rz_m: rec.incidental.rz_m,
+            ..IncidentalMotion::for_setup(TableKind::Vert, SensorKind::Schinc)
+        },
+        table: TableKind::Vert,
+    };
+    let (_, rows) = parse_csv(trial.log("imu.csv").unwrap());
+    let dt = 1.0 / 300.0;
+    let mut theta = rec.arm.theta_start_deg.to_radians();
+    let preroll = 6000;
+    let mut worst = [0.0f64; 6];
+    for step in 0..=preroll + 3 * (rows.len() - 1) {
+        if step >= preroll && (step - preroll) % 3 == 0 {
+            let k = (step - preroll) / 3;
+            let t = (step as f64 - preroll as f64) * dt;
+            let (omega, accel) = law.omega_and_acceleration(theta);
+            let (phi, rate, acc) = table.angle_rate_acceleration(t);
+            let m = geometry.motion(&ShaftState {
+                theta_rad: theta,
+                omega_rad_s: omega,
+                theta_accel_rad_s2: accel,
+                phi_rad: phi,
+                phi_rate_rad_s: rate,
+                phi_accel_rad_s2: acc,
+            });
+            let f = m.specific_force_strapdown();
+            let w = m.body_rate_rad_s;
+            let want = [
+                f.fore,
+                f.lat,
+                -f.vert,
+                w.y.to_degrees(),
+                w.x.to_degrees(),
+                -w.z.to_degrees(),
+            ];
+            for i in 0..6 {
+                worst[i] = worst[i].max((rows[k][i + 1] - want[i]).abs());
+            }
+        }
+        theta = law.rk4_step(theta, dt);
+    }
+    eprintln!("worst {worst:?}");
+    for (i, e) in worst.iter().enumerate() {
+        assert!(
+            *e <= 1e-9 * if i < 3 { 9.8 } else { 30.0 },
+            "column {i}: {e}"
+        );
+    }
+    // truth.csv's appended FRD columns at the 3 Hz instants equal imu.csv's
+    // rows at the same instants (every 100/3 logger samples: t = n/3 s ↔ k = 100n/3).
+    let truth = trial.truth_csv();
+    let (header, trows) = parse_csv(&truth);
+    assert_eq!(
+        header[15..],
+        [
+            "sensor_ax_m_s2",
+            "sensor_ay_m_s2",
+            "sensor_az_m_s2",
+            "sensor_gx_deg_s",
+            "sensor_gy_deg_s",
+            "sensor_gz_deg_s"
+        ]
+    );
+    for (n, tr) in trows.iter().enumerate().step_by(3) {
+        let k = n / 3 * 100;
+        for i in 0..6 {
+            assert!(
+                (tr[15 + i] - rows[k][i + 1]).abs() < 1e-7,
+                "row {n} col {i}"
+            );
+        }
+    }
+}
+
+/// A static trial of `channels` for `seconds`, noise on; the readings by column.
+fn static_columns(channels: &str, seconds: f64, table: TableKind) -> (Vec<Vec<f64>>, Trial) {
+    let def = SensorDef::parse(&imu_text(32, channels), "one.toml").unwrap();
+    let mut spec = SensorTrialSpec::at_rest(def, table, seconds);
+    spec.seed = 11;
+    let trial = engine::run(&spec).unwrap();
+    let (_, rows) = parse_csv(trial.log("imu.csv").unwrap());
+    let cols = (1..rows[0].len())
+        .map(|i| rows.iter().map(|r| r[i]).collect())
+        .collect();
+    (cols, trial)
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn std_dev(v: &[f64]) -> f64 {
+    let m = mean(v);
+    (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+}
+
+#[test]
+fn each_error_term_alone_shows_with_its_declared_size() {
+    // Ideal reference at rest: az ≈ −g, the rates zero.
+    let ideal = channel("az", "specific_force", "[0.0, 0.0, 1.0]", "2 g", "")
+        + channel("gx", "angular_rate", "[1.0, 0.0, 0.0]", "30 deg/s", "").as_str();
+    let (base, _) = static_columns(&ideal, 10.0, TableKind::Vert);
+    let az0 = mean(&base[0]);
+    assert!(std_dev(&base[0]) < 1e-8 && base[1].iter().all(|v| v.abs() < 1e-8));
+
+    // Scale error 2000 ppm: az reads 1.002 × the ideal.
+    let scaled = channel(
+        "az",
+        "specific_force",
+        "[0.0, 0.0, 1.0]",
+        "2 g",
+        "scale_error = \"2000 ppm\"",
+    );
+    let (c, _) = static_columns(&scaled, 10.0, TableKind::Vert);
+    let ratio = mean(&c[0]) / az0;
+    assert!((ratio - 1.002).abs() < 2e-9, "scale {ratio}");
+
+    // Bias 0.5 deg/s and 300 µg.
+    let biased = channel(
+        "az",
+        "specific_force",
+        "[0.0, 0.0, 1.0]",
+        "2 g",
+        "bias = \"300 ug\"",
+    ) + channel(
+        "gx",
+        "angular_rate",
+        "[1.0, 0.0, 0.0]",
+        "30 deg/s",
+        "bias = \"0.5 deg/s\"",
+    )
+    .as_str();
+    let (c, _) = static_columns(&biased, 10.0, TableKind::Vert);
+    // Within one 32-bit step (4 g / 2^32 = 9.1e-9 m/s², 60 deg/s / 2^32 = 1.4e-8 deg/s).
+    assert!((mean(&c[0]) - az0 - 300e-6 * 9.80665).abs() < 1e-8);
+    assert!((mean(&c[1]) - 0.5).abs() < 1.4e-8);
+
+    // ARW 0.3 deg/√h: per-sample std × √dt = 0.3/60 deg/√s; VRW likewise.
+    let noisy = channel(
+        "gx",
+        "angular_rate",
+        "[1.0, 0.0, 0.0]",
+        "30 deg/s",
+        "arw = \"0.3 deg/sqrt(h)\"",
+    ) + channel(
+        "az",
+        "specific_force",
+        "[0.0, 0.0, 1.0]",
+        "2 g",
+        "vrw = \"0.08 m/s/sqrt(h)\"",
+    )
+    .as_str();
+    let (c, _) = static_columns(&noisy, 400.0, TableKind::Vert);
+    let n = c[0].len();
+    // 40 000 samples: the std's relative standard error is 1/√(2n) = 0.35 %.
+    let arw = std_dev(&c[0]) * (0.01f64).sqrt();
+    let vrw = std_dev(&c[1]) * (0.01f64).sqrt();
+    eprintln!(
+        "{n} samples: ARW {arw} (want {}), VRW {vrw} (want {})",
+        0.3 / 60.0,
+        0.08 / 60.0
+    );
+    assert!((arw / (0.3 / 60.0) - 1.0).abs() < 0.02, "ARW {arw}");
+    assert!((vrw / (0.08 / 60.0) - 1.0).abs() < 0.02, "VRW {vrw}");
+    assert!(mean(&c[0]).abs() < 5.0 * 0.3 / 60.0 * 10.0 / (n as f64).sqrt());
+}
+
+/// Misalignment and cross-axis sensitivity: a gyro about forward, turned
+/// 20 mrad about down (towards right), reads sin(0.02)·(rate about right);
+/// a 1.5 % cross-axis sensitivity along right reads 0.015·(rate about right).
+#[test]
+fn misalignment_and_cross_axis_read_the_other_axis() {
+    let channels = channel(
+        "gx",
+        "angular_rate",
+        "[1.0, 0.0, 0.0]",
+        "30 deg/s",
+        "misalignment = { angle = \"20 mrad\", about = [0.0, 0.0, 1.0] }",
+    ) + channel(
+        "gx2",
+        "angular_rate",
+        "[1.0, 0.0, 0.0]",
+        "30 deg/s",
+        "cross_axis = { sensitivity = \"1.5 %\", along = [0.0, 1.0, 0.0] }",
+    )
+    .as_str()
+        + channel("gy", "angular_rate", "[0.0, 1.0, 0.0]", "30 deg/s", "").as_str();
+    let def = SensorDef::parse(&imu_text(32, &channels), "mis.toml").unwrap();
+    let mut spec = SensorTrialSpec::new(def, TableKind::Vert, 0.0, 0.2);
+    spec.points = 60;
+    let trial = engine::run(&spec).unwrap();
+    let (_, rows) = parse_csv(trial.log("imu.csv").unwrap());
+    let peak = rows.iter().map(|r| r[3].abs()).fold(0.0, f64::max);
+    assert!(peak > 20.0, "the table's rate about right: {peak}");
+    for r in &rows {
+        assert!((r[1] - 0.02f64.sin() * r[3]).abs() < 1e-7, "{r:?}");
+        assert!((r[2] - 0.015 * r[3]).abs() < 1e-7, "{r:?}");
+    }
+}
+
+#[test]
+fn the_shipped_mems_imu_logs_frd_with_az_minus_g_at_rest() {
+    let def = SensorDef::shipped("mems_imu").unwrap();
+    let mut spec = SensorTrialSpec::at_rest(def, TableKind::Horiz, 60.0);
+    spec.noise_scale = 0.0;
+    let trial = engine::run(&spec).unwrap();
+    let text = trial.log("imu.csv").unwrap();
+    assert!(text.starts_with("t,ax,ay,az,gx,gy,gz\n"));
+    let (_, rows) = parse_csv(text);
+    assert_eq!(rows.len(), 6000);
+    // The bracket's small incidental tilt aside, az = −9.8062 (the memo's g)
+    // within the 16-bit step; the arm and table still, the rates read 0.
+    let lsb = 8.0 * 9.80665 / 65536.0;
+    let (ax, ay, az) = (rows[0][1], rows[0][2], rows[0][3]);
+    let magnitude = (ax * ax + ay * ay + az * az).sqrt();
+    assert!((magnitude - 9.8062).abs() < 2.0 * lsb, "{magnitude}");
+    assert!((az + 9.8062).abs() < 0.01, "{az}");
+    assert!(rows.iter().all(|r| r[4..].iter().all(|v| *v == 0.0)));
+    // And the encoders are there for armfit and accs: schinc's phi calibration on vert.
+    assert!(trial.channel("roti.mg2").is_some() && trial.channel("phi.mg2").is_some());
+}
+
+#[test]
+fn the_imu_on_the_pitching_table_records_phi_as_schinc_reads_it() {
+    let imu = SensorDef::shipped("mems_imu").unwrap();
+    let mut spec = SensorTrialSpec::new(imu, TableKind::Vert, 0.12, 0.2);
+    spec.points = 100;
+    let from_imu = engine::run(&spec).unwrap();
+    let mut memo = TrialSpec::new(SensorKind::Schinc, TableKind::Vert, 0.12, 0.2);
+    memo.points = 100;
+    let schinc = run_builtin(&memo).unwrap();
+    // Same seed, same rig: the encoders' files are identical.
+    for file in ["roti.mg2", "phi.mg2"] {
+        assert_eq!(from_imu.channel(file), schinc.channel(file), "{file}");
+    }
+    assert_eq!(
+        from_imu.record.channels["phi.mg2"],
+        schinc.record.channels["phi.mg2"]
+    );
+}
+
+// ---- bad files ----------------------------------------------------------------
+
+fn bad(text: &str) -> String {
+    SensorDef::parse(text, "bad.toml").unwrap_err().to_string()
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text[..text.find(needle).unwrap()].matches('\n').count() + 1
+}
+
+#[test]
+fn bad_sensor_files_name_the_field_and_the_line() {
+    let good = imu_text(
+        16,
+        &channel(
+            "gx",
+            "angular_rate",
+            "[1.0, 0.0, 0.0]",
+            "250 deg/s",
+            "arw = \"0.2 deg/sqrt(h)\"",
+        ),
+    );
+    SensorDef::parse(&good, "good.toml").unwrap();
+
+    let unknown = good.replace("arw = ", "bias_stability = \"1 deg/h\"\narw = ");
+    let e = bad(&unknown);
+    assert!(
+        e.contains("`bias_stability`")
+            && e.contains(&format!("line {}", line_of(&unknown, "bias_stability"))),
+        "{e}"
+    );
+
+    let no_unit = good.replace("\"0.2 deg/sqrt(h)\"", "\"0.2\"");
+    let e = bad(&no_unit);
+    assert!(
+        e.contains("field `arw`")
+            && e.contains("no unit")
+            && e.contains(&format!("line {}", line_of(&no_unit, "arw ="))),
+        "{e}"
+    );
+
+    let bare_number = good.replace("\"0.2 deg/sqrt(h)\"", "0.2");
+    let e = bad(&bare_number);
+    assert!(
+        e.contains("`arw`") && e.contains(&format!("line {}", line_of(&bare_number, "arw ="))),
+        "{e}"
+    );
+
+    let negative = good.replace("\"0.2 deg/sqrt(h)\"", "\"-0.2 deg/sqrt(h)\"");
+    let e = bad(&negative);
+    assert!(
+        e.contains("field `arw`")
+            && e.contains("negative")
+            && e.contains(&format!("line {}", line_of(&negative, "arw ="))),
+        "{e}"
+    );
+
+    let skew = good.replace("axis = [1.0, 0.0, 0.0]", "axis = [1.0, 0.1, 0.0]");
+    let e = bad(&skew);
+    assert!(
+        e.contains("field `axis`")
+            && e.contains("not a unit vector")
+            && e.contains(&format!("line {}", line_of(&skew, "axis ="))),
+        "{e}"
+    );
+
+    let wrong_unit = good.replace("\"250 deg/s\"", "\"250 m/s2\"");
+    let e = bad(&wrong_unit);
+    assert!(
+        e.contains("field `full_scale`")
+            && e.contains(&format!("line {}", line_of(&wrong_unit, "full_scale"))),
+        "{e}"
+    );
+
+    let missing = good.replace("time_column = \"t\"\n", "");
+    let e = bad(&missing);
+    assert!(e.contains("`time_column`"), "{e}");
+
+    // Through the CLI: the file's path, the line and the field, no panic.
+    let dir = temp_dir("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("skew.toml");
+    std::fs::write(&path, &skew).unwrap();
+    let out_dir = dir.join("out");
+    let out = magic(&[
+        "simulate",
+        "--sensor-file",
+        path.to_str().unwrap(),
+        "--table",
+        "vert",
+        "--static",
+        "--duration-s",
+        "10",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("skew.toml line") && err.contains("`axis`"),
+        "{err}"
+    );
+    assert!(!out_dir.exists());
+    let _ = std::fs::remove_dir_all(dir);
 }

@@ -32,9 +32,20 @@ impl ArmSpeedLaw {
         (factor, slope)
     }
 
-    /// ω(θ), rad/s (Eq. 6).
+    /// ω(θ), rad/s (Eq. 6): the factor of [`ArmSpeedLaw::speed_factor`] by
+    /// the same operations (so the same bits), without the slope.
+    #[inline]
     pub fn omega(&self, theta_rad: f64) -> f64 {
-        self.omega0_rad_s * self.speed_factor(theta_rad).0
+        let (s1, c1) = theta_rad.sin_cos();
+        let (mut sn, mut cn) = (s1, c1);
+        let mut factor = 1.0;
+        for n in 0..ARM_HARMONICS {
+            factor += self.a[n] * sn + self.b[n] * cn;
+            let next_s = sn * c1 + cn * s1;
+            cn = cn * c1 - sn * s1;
+            sn = next_s;
+        }
+        self.omega0_rad_s * factor
     }
 
     /// (ω, θ̈ = ω dω/dθ), exact.

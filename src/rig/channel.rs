@@ -332,6 +332,8 @@ struct FlickerComponent {
     decay: f64,
     drive: f64,
     stride: u64,
+    /// Samples until the next update.
+    countdown: u64,
 }
 
 impl FlickerBank {
@@ -347,6 +349,7 @@ impl FlickerBank {
                     decay,
                     drive: q * (1.0 - decay * decay).sqrt(),
                     stride,
+                    countdown: stride,
                 }
             })
             .collect();
@@ -358,9 +361,14 @@ impl FlickerBank {
 
     fn next(&mut self, rng: &mut ChaCha8Rng, normal: &mut Normal) -> f64 {
         let mut sum = 0.0;
+        let first = self.sample == 0;
         for c in &mut self.components {
-            if self.sample > 0 && self.sample.is_multiple_of(c.stride) {
-                c.value = c.decay * c.value + c.drive * normal.draw(rng);
+            if !first {
+                c.countdown -= 1;
+                if c.countdown == 0 {
+                    c.value = c.decay * c.value + c.drive * normal.draw(rng);
+                    c.countdown = c.stride;
+                }
             }
             sum += c.value;
         }

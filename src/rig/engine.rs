@@ -356,6 +356,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
     let logger_steps = logger_samples.saturating_sub(1) * logger_stride;
     let total_steps = preroll_steps + rig_steps.max(logger_steps) + 1;
     let mut theta_rad = theta_start_rad;
+    let arm_turns = arm.omega0_rad_s != 0.0;
     let mut cached: Option<(ShaftState, SensorMotion, CaseInputs)> = None;
     let mut logged = 0usize;
     for step in 0..total_steps {
@@ -430,7 +431,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
             if logger_sample {
                 let l = def.logger.as_ref().expect("logger samples need a logger");
                 let t_logger = logged as f64 / l.rate_hz + l.clock_offset_s;
-                let _ = write!(log_text, "{t_logger:.time_decimals$}");
+                push_fixed(&mut log_text, t_logger, time_decimals);
                 for (c, &dec) in logger_columns.iter_mut().zip(&column_decimals) {
                     let front = if c.channel.has_state() {
                         c.last_front
@@ -443,7 +444,8 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
                         c.clipped += 1;
                         count = count.clamp(-c.max_count, c.max_count - 1.0);
                     }
-                    let _ = write!(log_text, ",{:.dec$}", count * c.lsb);
+                    log_text.push(',');
+                    push_fixed(&mut log_text, count * c.lsb, dec);
                 }
                 log_text.push('\n');
                 logged += 1;
@@ -454,7 +456,10 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
                 *value = filter.step(*value);
             }
         }
-        theta_rad = arm.rk4_step_from(theta_rad, omega_rad_s, step_s);
+        // A still arm (ω0 = 0) stays where it is: RK4 would add exactly 0.
+        if arm_turns {
+            theta_rad = arm.rk4_step_from(theta_rad, omega_rad_s, step_s);
+        }
     }
 
     // White noise at the A/D, then quantisation through each calibration.
@@ -643,10 +648,33 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
     })
 }
 
+/// Appends `v` with `decimals` digits after the point, rounded to nearest
+/// (by integer arithmetic: the logger's columns are millions of numbers).
+fn push_fixed(out: &mut String, v: f64, decimals: usize) {
+    let scale = 10f64.powi(decimals as i32);
+    let scaled = (v * scale).round();
+    if !scaled.is_finite() || scaled.abs() >= 9.0e15 {
+        let _ = write!(out, "{v:.decimals$}");
+        return;
+    }
+    let n = scaled as i64;
+    let unit = 10i64.pow(decimals as u32);
+    if n < 0 {
+        out.push('-');
+    }
+    let m = n.unsigned_abs();
+    let unit = unit as u64;
+    if decimals == 0 {
+        let _ = write!(out, "{m}");
+    } else {
+        let _ = write!(out, "{}.{:0width$}", m / unit, m % unit, width = decimals);
+    }
+}
+
 /// Decimals that print a multiple of `step` with three digits to spare, so
 /// value/step rounds back to the logger's count.
 fn decimals_for(step: f64) -> usize {
-    ((-step.log10()).ceil().max(0.0) as usize + 3).min(17)
+    ((-step.log10()).ceil().max(0.0) as usize + 3).min(15)
 }
 
 /// trial.toml's `[sensor]`: the sensor's true constants. A one-channel
