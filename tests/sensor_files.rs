@@ -719,3 +719,25 @@ fn bad_sensor_files_name_the_field_and_the_line() {
     assert!(!out_dir.exists());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The example in docs/sensor-file.md parses and runs.
+#[test]
+fn the_documented_example_parses_and_runs() {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/sensor-file.md"))
+            .unwrap();
+    let start = doc.find("```toml\n").unwrap() + 8;
+    let end = start + doc[start..].find("```").unwrap();
+    let def = SensorDef::parse(&doc[start..end], "docs/sensor-file.md").unwrap();
+    assert_eq!(def.name, "fog");
+    let mut spec = SensorTrialSpec::new(def, TableKind::Horiz, 0.1, 0.2);
+    spec.points = 30;
+    let rate = spec.sensor.channels[0].clone();
+    let trial = engine::run(&spec).unwrap();
+    assert!(trial.log("fog.csv").unwrap().starts_with("t,rate\n"));
+    // Its model response: a 2 ms lag and a 50 ppm scale error.
+    let wt = 2.0 * std::f64::consts::PI * 10.0 * 0.002;
+    let (gain, phase) = rate.gain_phase(10.0);
+    assert!((gain - (1.0 + 50e-6) / (1.0 + wt * wt).sqrt()).abs() < 1e-12);
+    assert!((phase + wt.atan().to_degrees()).abs() < 1e-9);
+}

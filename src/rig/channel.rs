@@ -665,6 +665,39 @@ mod tests {
         assert!((del_out[n - 1] - want).abs() < 1e-4);
     }
 
+    /// The Allan variance of a Gauss-Markov process of variance q² and
+    /// correlation time T (closed form), summed over the bank as built.
+    #[test]
+    fn the_flicker_bank_has_an_allan_floor_of_0_664_b() {
+        let b = 2.0;
+        let mut rng = super::super::simulate::rng(1, 9);
+        let bank = FlickerBank::new(b, 0.01, &mut rng, &mut Normal::default());
+        let floor = (2.0 * 2f64.ln() / PI).sqrt() * b;
+        assert!((floor / b - 0.664).abs() < 5e-4);
+        for (tau, tol) in [
+            (10.0, 0.015),
+            (30.0, 0.005),
+            (300.0, 0.005),
+            (3000.0, 0.005),
+            (1e4, 0.015),
+        ] {
+            let avar: f64 = bank
+                .components
+                .iter()
+                .zip(flicker_times_s())
+                .map(|(c, t)| {
+                    let q2 = c.drive * c.drive / (1.0 - c.decay * c.decay);
+                    let x = tau / t;
+                    2.0 * q2
+                        * (t / tau).powi(2)
+                        * (x - 1.5 + 2.0 * (-x).exp() - 0.5 * (-2.0 * x).exp())
+                })
+                .sum();
+            let ratio = avar.sqrt() / floor;
+            assert!((ratio - 1.0).abs() < tol, "tau {tau}: {ratio}");
+        }
+    }
+
     #[test]
     fn projection_is_exact_on_basis_axes() {
         let v = Vector3::new(0.1, -2.5, 3.75);
