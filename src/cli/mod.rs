@@ -44,6 +44,8 @@ enum Command {
     Compare(classic::CompareArgs),
     /// A Bode sweep on the twin: one trial per table frequency, gain and phase against the model, bode.csv and bode.png.
     Sweep(sweep::SweepArgs),
+    /// List the shipped sensor files (for --sensor NAME): name, channels, description.
+    Sensors,
 }
 
 #[derive(Args)]
@@ -87,6 +89,7 @@ pub fn main() -> ExitCode {
         Command::Translate(args) => classic::translate(args),
         Command::Compare(args) => classic::compare(args),
         Command::Sweep(args) => sweep::sweep(args),
+        Command::Sensors => trial::sensors(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
