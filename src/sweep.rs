@@ -166,6 +166,150 @@ impl SweepSensor for MemoSensor {
     }
 }
 
+/// A channel of a sensor description file (`--sensor-file`): one recorded
+/// through the rig's data system that reads the pitch the pitching table
+/// gives it (a pendulum's angle, or a gyro platform's pitch pickoff), so
+/// that, as for the memo's sensors, its true input is `phi.mg2`.
+#[derive(Debug, Clone)]
+pub struct FileSensor {
+    sensor: rig::sensor_file::SensorDef,
+    path: String,
+    channel: rig::channel::ChannelDef,
+    file: String,
+}
+
+impl FileSensor {
+    /// `channel` names one of the file's channels; by default the first
+    /// that the sweep can measure.
+    pub fn new(
+        sensor: rig::sensor_file::SensorDef,
+        path: String,
+        table: TableKind,
+        channel: Option<&str>,
+    ) -> Result<Self, String> {
+        use rig::channel::{Recording, Senses};
+        if table != TableKind::Vert {
+            return Err(format!(
+                "error: --sensor-file {path} --table {table}: the sweep drives the pitching table (--table vert), whose angle is the true input"
+            ));
+        }
+        let measurable = |c: &rig::channel::ChannelDef| {
+            matches!(c.senses, Senses::PendulumAngle | Senses::PlatformPitch)
+                && matches!(c.recording, Recording::Rig { .. })
+        };
+        let chosen = match channel {
+            Some(name) => {
+                let c = sensor.channel(name).ok_or_else(|| {
+                    let names: Vec<&str> = sensor.channels.iter().map(|c| c.name.as_str()).collect();
+                    format!(
+                        "error: --channel {name}: {path} has no such channel (it has {})",
+                        names.join(", ")
+                    )
+                })?;
+                if !measurable(c) {
+                    return Err(format!(
+                        "error: --channel {name}: the sweep measures a channel recorded through the rig's data system that reads pitch (pendulum_angle or platform_pitch), against phi.mg2; {name} is not one"
+                    ));
+                }
+                c
+            }
+            None => sensor.channels.iter().find(|c| measurable(c)).ok_or_else(|| {
+                format!(
+                    "error: --sensor-file {path}: no channel the sweep can measure (one recorded through the rig's data system that reads pitch: pendulum_angle or platform_pitch); a logged IMU's channels have no recorded true input"
+                )
+            })?,
+        };
+        let file = match &chosen.recording {
+            Recording::Rig { file, .. } => file.clone(),
+            Recording::Logger { .. } => unreachable!("measurable channels are rig-recorded"),
+        };
+        Ok(FileSensor {
+            channel: chosen.clone(),
+            sensor,
+            path,
+            file,
+        })
+    }
+
+    fn spec(&self, table_hz: f64, options: &SweepOptions) -> rig::engine::SensorTrialSpec {
+        rig::engine::SensorTrialSpec {
+            sensor_file: Some(self.path.clone()),
+            amplitude_deg: options.amplitude_deg,
+            points: options.points,
+            seed: options.seed,
+            ..rig::engine::SensorTrialSpec::new(
+                self.sensor.clone(),
+                TableKind::Vert,
+                options.arm_hz,
+                table_hz,
+            )
+        }
+    }
+}
+
+impl SweepSensor for FileSensor {
+    fn label(&self) -> String {
+        format!("{} {} against phi.mg2", self.sensor.name, self.file)
+    }
+
+    fn check(&self, table_hz: f64, options: &SweepOptions) -> Result<(), String> {
+        self.spec(0.0, options)
+            .validate()
+            .map_err(|e| format!("error: {e}"))?;
+        self.spec(table_hz, options)
+            .validate()
+            .map_err(|e| format!("error: --table-hz {table_hz}: {e}"))
+    }
+
+    fn simulate(&self, table_hz: f64, options: &SweepOptions) -> Result<Trial, String> {
+        rig::engine::run(&self.spec(table_hz, options)).map_err(|e| format!("error: {e}"))
+    }
+
+    fn signals(&self, trial: &Trial) -> Result<(Signal, Signal), String> {
+        Ok((
+            data_system_signal(trial, &self.file)?,
+            data_system_signal(trial, "phi.mg2")?,
+        ))
+    }
+
+    fn model_response(&self, f_hz: f64) -> Complex<f64> {
+        let h = self.channel.response(f_hz);
+        Complex::new(h.re, h.im)
+    }
+
+    fn model_label(&self) -> String {
+        use rig::channel::Lag;
+        let lag = match &self.channel.dynamics.lag {
+            Lag::None => "no lag".to_string(),
+            Lag::FirstOrder { tau_s } => format!("first order, τ = {tau_s} s"),
+            Lag::SecondOrder(osc) => format!(
+                "second order, f0 = {:.3} Hz, decay {:.3} 1/s (damping ratio {:.3})",
+                osc.natural_rad_s / (2.0 * PI),
+                osc.decay_per_s,
+                osc.decay_per_s / osc.natural_rad_s
+            ),
+        };
+        let delay = if self.channel.dynamics.delay_s > 0.0 {
+            format!(", delay {} s", self.channel.dynamics.delay_s)
+        } else {
+            String::new()
+        };
+        format!(
+            "model from {}: channel {}, {lag}{delay}, static gain {:.4}",
+            self.path,
+            self.channel.name,
+            self.channel.static_gain()
+        )
+    }
+
+    fn resonance_hz(&self) -> Option<f64> {
+        match &self.channel.dynamics.lag {
+            rig::channel::Lag::SecondOrder(osc) => Some(osc.natural_rad_s / (2.0 * PI)),
+            _ => None,
+        }
+    }
+}
+
 /// ẍ + 2ζẋ + ω0²x = ω0²u at s = iω: ω0² / (ω0² − ω² + 2iζω). Its modulus is
 /// the memo's Eq. 12 and −arg/ω its Eq. 13.
 pub fn oscillator_response(osc: &Oscillator, f_hz: f64) -> Complex<f64> {

@@ -370,3 +370,54 @@ fn the_sine_fits_agree_with_welchs_transfer_function_estimate() {
     let d = (phase[bin] - point.phase_deg).rem_euclid(360.0);
     assert!(d.min(360.0 - d) < 0.5, "{} against {point:?}", phase[bin]);
 }
+
+#[test]
+fn a_sensor_file_sweeps_like_the_sensor_it_describes_and_an_imu_is_refused() {
+    let root = temp("file");
+    let (by_name, by_file) = (root.join("name"), root.join("file"));
+    let freqs = "0.1,0.3";
+    let schinc = concat!(env!("CARGO_MANIFEST_DIR"), "/sensors/schinc.toml");
+    for (out, how) in [
+        (&by_name, ["--sensor", "schinc"]),
+        (&by_file, ["--sensor-file", schinc]),
+    ] {
+        let r = magic(&[
+            "sweep",
+            how[0],
+            how[1],
+            "--table-hz",
+            freqs,
+            "--points",
+            "1024",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(r.status.success(), "{how:?}: {}", text(&r.stderr));
+    }
+    // The shipped file is the memo's Schaevitz: the same trials, the same
+    // measured and model columns, byte for byte.
+    assert_eq!(
+        std::fs::read(by_name.join("bode.csv")).unwrap(),
+        std::fs::read(by_file.join("bode.csv")).unwrap()
+    );
+    // An IMU logs its channels itself: no recorded true input to sweep against.
+    let imu = concat!(env!("CARGO_MANIFEST_DIR"), "/sensors/mems_imu.toml");
+    refused(
+        &root.join("imu"),
+        &["--sensor-file", imu, "--table-hz", freqs],
+        &["no channel the sweep can measure"],
+    );
+    refused(
+        &root.join("chan"),
+        &[
+            "--sensor-file",
+            schinc,
+            "--channel",
+            "nope",
+            "--table-hz",
+            freqs,
+        ],
+        &["--channel nope", "has no such channel"],
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}

@@ -2,15 +2,26 @@
 //! `bode.png` and the table on standard output.
 
 use crate::rig::{SensorKind, TableKind};
-use crate::sweep::{MemoSensor, SweepOptions, SweepSensor};
+use crate::sweep::{FileSensor, MemoSensor, SweepOptions, SweepSensor};
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct SweepArgs {
     /// The sensor: humino, schinc (inclinometers) or gyro (its pitch pickoff).
-    #[arg(long)]
-    pub sensor: SensorKind,
+    #[arg(
+        long,
+        required_unless_present = "sensor_file",
+        conflicts_with = "sensor_file"
+    )]
+    pub sensor: Option<SensorKind>,
+    /// A sensor description file (docs/sensor-file.md) in place of --sensor.
+    #[arg(long, value_name = "FILE")]
+    pub sensor_file: Option<PathBuf>,
+    /// With --sensor-file: the channel to measure (default: the first one
+    /// recorded through the data system that reads pitch).
+    #[arg(long, requires = "sensor_file")]
+    pub channel: Option<String>,
     /// The table: vert (pitching), where the true input is the table angle.
     #[arg(long, default_value = "vert")]
     pub table: TableKind,
@@ -46,10 +57,22 @@ pub struct SweepArgs {
 }
 
 pub fn sweep(args: SweepArgs) -> Result<(), String> {
-    // A sensor file (`--sensor-file`) is one more implementation of
-    // `SweepSensor`, chosen here.
-    let sensor = MemoSensor::new(args.sensor, args.table)?;
-    run_sweep(&sensor, &args)
+    // A sensor file is one more implementation of `SweepSensor`.
+    match (&args.sensor, &args.sensor_file) {
+        (Some(kind), _) => run_sweep(&MemoSensor::new(*kind, args.table)?, &args),
+        (None, Some(path)) => {
+            let def = crate::rig::sensor_file::SensorDef::read(path)
+                .map_err(|e| format!("error: {e}"))?;
+            let sensor = FileSensor::new(
+                def,
+                path.display().to_string(),
+                args.table,
+                args.channel.as_deref(),
+            )?;
+            run_sweep(&sensor, &args)
+        }
+        (None, None) => Err("error: give --sensor NAME or --sensor-file FILE".into()),
+    }
 }
 
 fn run_sweep(sensor: &dyn SweepSensor, args: &SweepArgs) -> Result<(), String> {
