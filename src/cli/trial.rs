@@ -126,7 +126,7 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
 
 /// `magic sensors`: the shipped sensor files.
 pub fn sensors() -> Result<(), String> {
-    println!("{:<9} {:<22} description", "sensor", "channels");
+    println!("{:<9} {:<24} description", "sensor", "channels");
     for (name, _) in rig::sensor_file::SHIPPED {
         let def = SensorDef::shipped(name)?;
         let channels = def
@@ -135,7 +135,7 @@ pub fn sensors() -> Result<(), String> {
             .map(|c| c.name.as_str())
             .collect::<Vec<_>>()
             .join(",");
-        println!("{:<9} {:<22} {}", def.name, channels, def.description);
+        println!("{:<9} {:<24} {}", def.name, channels, def.description);
     }
     println!(
         "(files in sensors/; give one with --sensor NAME, or your own with --sensor-file FILE)"
