@@ -61,6 +61,10 @@ pub struct SimulateArgs {
     /// Replace an existing trial in the folder (its recordings are deleted).
     #[arg(long)]
     pub overwrite: bool,
+    /// Megabytes the trial may hold in memory (a logger's CSV is about 80
+    /// bytes a sample: a one-hour 100 Hz IMU trial needs about 30 MB).
+    #[arg(long, value_name = "MB", default_value_t = crate::budget::DEFAULT_MAX_MEMORY >> 20)]
+    pub max_memory: u64,
 }
 
 /// The longest --static trial, s (a day: 259 200 rig samples).
@@ -106,7 +110,9 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
             ..SensorTrialSpec::new(sensor, args.table, arm_hz, args.table_hz.unwrap_or(0.0))
         }
     };
-    let summary = rig::engine::run(&spec)
+    let budget =
+        crate::budget::Budget::unlimited().with_max_bytes(args.max_memory.saturating_mul(1 << 20));
+    let summary = rig::engine::run_within(&spec, &budget)
         .and_then(|trial| trial.write(&args.out, args.overwrite))
         .map_err(|e| format!("error: {e}"))?;
     println!(
