@@ -149,11 +149,17 @@ impl Workspace {
         let budget = self.budget;
         let mut timed_out = None;
         let result = sink(&mut |w: &mut dyn std::io::Write| {
-            let header: Vec<String> = ["point".to_string(), x_name.clone()]
-                .into_iter()
-                .chain(frames.iter().map(|f| format!("f{f}")))
-                .collect();
-            writeln!(w, "{}", header.join(","))?;
+            // Rows are formatted into one byte buffer, handed to the writer
+            // in pieces of about 64 kB (no String per field, no `fmt`).
+            const FLUSH_AT: usize = 1 << 16;
+            let mut buf: Vec<u8> = Vec::with_capacity(FLUSH_AT + 64 * (columns.len() + 2));
+            buf.extend_from_slice(b"point,");
+            buf.extend_from_slice(x_name.as_bytes());
+            for &f in frames {
+                buf.extend_from_slice(b",f");
+                io::csv::push_usize(&mut buf, f as usize);
+            }
+            buf.push(b'\n');
             for i in 0..rows {
                 if i % 4096 == 4095 {
                     if let Err(e) = budget.check_time() {
@@ -162,15 +168,23 @@ impl Workspace {
                     }
                 }
                 let p = first_point + i;
-                write!(w, "{p},{}", x_axis.x(p))?;
+                io::csv::push_usize(&mut buf, p);
+                buf.push(b',');
+                io::csv::push_f64(&mut buf, x_axis.x(p));
                 for c in &columns {
                     // `+ 0.0` turns −0 (from multc by 0) into 0: "-0" in a
                     // CSV reads back equal but looks like a sign error.
-                    write!(w, ",{}", c[i] + 0.0)?;
+                    buf.push(b',');
+                    io::csv::push_f64(&mut buf, c[i] + 0.0);
                 }
-                w.write_all(b"\n")?;
+                buf.push(b'\n');
+                if buf.len() >= FLUSH_AT {
+                    w.write_all(&buf)?;
+                    buf.clear();
+                }
             }
-            Ok(())
+            w.write_all(&buf)?;
+            w.flush()
         });
         match timed_out {
             Some(source) => Err(FrameError::Budget { command, source }),
