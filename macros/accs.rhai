@@ -54,8 +54,7 @@ let freqsq = freq * freq;
 let rbig = 0.7523;          // arm radius R, metres
 point(3, num);
 
-sinfr(1, 10, 1);            // 10: sin theta
-cosfr(1, 11, 1);            // 11: cos theta
+sincosfr(1, 10, 11, 1);     // 10: sin theta, 11: cos theta (engine optimisation: sinfr 1 10 1 and cosfr 1 11 1 in one pass)
 
 // Incidental pitch gamma = ga00 + ga0 sin(theta - thga) (Eq. 4).
 addc(1, -1 * thga, 12);
@@ -115,8 +114,7 @@ sub(25, 15, 25);
 add(25, 19, 25);
 
 // Yawing table, gyro-stabilised: resolve into the level frame yawed by 5.
-sinfr(5, 8, 1);             // 8: sin(5), scratch
-cosfr(5, 9, 1);             // 9: cos(5), scratch
+sincosfr(5, 8, 9, 1);       // 8: sin(5), 9: cos(5), scratch (engine optimisation: sinfr 5 8 1 and cosfr 5 9 1 in one pass)
 mult(20, 9, 26);
 mult(24, 8, 27);
 sub(26, 27, 26);            // 26: lateral = 20 cos(5) - 24 sin(5)
@@ -133,8 +131,7 @@ sub(29, 8, 29);             // 29: roll (deg) = 17 cos(5) - 16 sin(5)
 // The table's angular rate, per second (3 samples a second).
 derivx(2, 9);
 multc(9, 3, 9);             // 9: d(phi)/dt (deg/s)
-sinfr(6, 8, 1);             // 8: sin(6), scratch
-cosfr(6, 7, 1);             // 7: cos(6)
+sincosfr(6, 8, 7, 1);       // 8: sin(6), scratch; 7: cos(6) (engine optimisation: sinfr 6 8 1 and cosfr 6 7 1 in one pass)
 
 // 30: vertical specific force, up positive (the listing's comment "25 - g"
 // contradicts its own code `addc 25 g 30`; the code is right).

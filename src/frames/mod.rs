@@ -14,6 +14,7 @@
 //! This module knows nothing of Rhai: the script layer is a thin binding.
 
 mod arithmetic;
+pub mod calc;
 mod calculus;
 mod files;
 mod sigproc;
@@ -191,6 +192,10 @@ pub struct Workspace {
     max_values: usize,
     /// Deadline and memory ceiling for long commands (CSV writing, reads).
     budget: crate::budget::Budget,
+    /// Reused result buffers: a command computes into one, and storing it
+    /// over a destination that spans the range swaps the two (no copy, no
+    /// allocation per command).
+    scratch: Vec<Vec<f64>>,
 }
 
 impl Default for Workspace {
@@ -207,6 +212,7 @@ impl Workspace {
             x_axis: XAxis::POINTS,
             max_values: 64 * 1024 * 1024,
             budget: crate::budget::Budget::unlimited(),
+            scratch: Vec::new(),
         }
     }
 
@@ -416,15 +422,42 @@ impl Workspace {
         why: &'static str,
     ) -> FrameResult<()> {
         debug_assert_eq!(result.len(), self.range.len());
-        if let Some(i) = result.iter().position(|v| !v.is_finite()) {
-            return Err(FrameError::NotFiniteResult {
-                command,
-                frame: dest,
-                point: self.range.first + i,
-                value: result[i],
-                why,
-            });
+        self.check_finite(command, dest, result, why)?;
+        let range = self.range;
+        self.make_room(command, src, dest)?;
+        let frame = self.frames[dest].as_mut().expect("made");
+        frame.values[range.indices()].copy_from_slice(result);
+        frame.written_by = command;
+        Ok(())
+    }
+
+    /// Fails naming the first point of `result` that is not finite.
+    fn check_finite(
+        &self,
+        command: &'static str,
+        dest: usize,
+        result: &[f64],
+        why: &'static str,
+    ) -> FrameResult<()> {
+        if all_finite(result) {
+            return Ok(());
         }
+        let i = result
+            .iter()
+            .position(|v| !v.is_finite())
+            .expect("one is not");
+        Err(FrameError::NotFiniteResult {
+            command,
+            frame: dest,
+            point: self.range.first + i,
+            value: result[i],
+            why,
+        })
+    }
+
+    /// Makes frame `dest` exist and reach the end of the range (a new frame
+    /// takes the x axis of `src`), checking the frame-memory limit.
+    fn make_room(&mut self, command: &'static str, src: i64, dest: usize) -> FrameResult<()> {
         let range = self.range;
         let old_len = self.frames[dest].as_ref().map_or(0, |f| f.values.len());
         if old_len < range.last {
@@ -441,12 +474,87 @@ impl Workspace {
         if frame.values.len() < range.last {
             frame.values.resize(range.last, 0.0);
         }
-        frame.values[range.indices()].copy_from_slice(result);
-        frame.written_by = command;
         Ok(())
     }
 
-    /// D = f(S) point by point.
+    /// Checks the frame-memory limit for writing the range into every frame
+    /// of `dests` at once (before any is written).
+    pub(crate) fn check_growth(&self, command: &'static str, dests: &[usize]) -> FrameResult<()> {
+        let last = self.range.last;
+        let mut growth = 0;
+        for (i, &d) in dests.iter().enumerate() {
+            if dests[..i].contains(&d) {
+                continue;
+            }
+            let old = self.frames[d].as_ref().map_or(0, |f| f.values.len());
+            growth += last.saturating_sub(old);
+        }
+        let held: usize = self.frames.iter().flatten().map(|f| f.values.len()).sum();
+        if growth > 0 && held + growth > self.max_values {
+            return Err(FrameError::MemoryLimit {
+                command,
+                frame: *dests.last().expect("one"),
+                needed: held + growth,
+                limit: self.max_values,
+            });
+        }
+        Ok(())
+    }
+
+    /// A cleared result buffer from the pool, with room for the range.
+    pub(crate) fn take_buffer(&mut self) -> Vec<f64> {
+        let mut buf = self.scratch.pop().unwrap_or_default();
+        buf.clear();
+        buf.reserve(self.range.len());
+        buf
+    }
+
+    /// Returns a buffer to the pool (a few are kept).
+    pub(crate) fn give_buffer(&mut self, buf: Vec<f64>) {
+        if self.scratch.len() < 4 {
+            self.scratch.push(buf);
+        }
+    }
+
+    /// Stores a result buffer already checked finite (`finite` false: the
+    /// check is still to do) as frame `dest` over the range: a destination
+    /// of exactly the range's length starting at point 1 takes the buffer
+    /// itself (its old values become scratch), any other is copied into.
+    /// On error the destination is unchanged and the buffer goes back to
+    /// the pool.
+    pub(crate) fn store_buffer(
+        &mut self,
+        command: &'static str,
+        src: i64,
+        dest: usize,
+        mut buf: Vec<f64>,
+        checked: bool,
+        why: &'static str,
+    ) -> FrameResult<()> {
+        debug_assert_eq!(buf.len(), self.range.len());
+        if !checked {
+            if let Err(e) = self.check_finite(command, dest, &buf, why) {
+                self.give_buffer(buf);
+                return Err(e);
+            }
+        }
+        let range = self.range;
+        if let Err(e) = self.make_room(command, src, dest) {
+            self.give_buffer(buf);
+            return Err(e);
+        }
+        let frame = self.frames[dest].as_mut().expect("made");
+        frame.written_by = command;
+        if range.first == 1 && frame.values.len() == range.last {
+            std::mem::swap(&mut frame.values, &mut buf);
+        } else {
+            frame.values[range.indices()].copy_from_slice(&buf);
+        }
+        self.give_buffer(buf);
+        Ok(())
+    }
+
+    /// D = f(S) point by point, the finite check in the same loop.
     fn map1(
         &mut self,
         command: &'static str,
@@ -456,26 +564,69 @@ impl Workspace {
         f: impl Fn(f64) -> f64,
     ) -> FrameResult<()> {
         let dest = frame_number(command, dest)?;
-        let result: Vec<f64> = self.values(command, src)?.iter().map(|&v| f(v)).collect();
-        self.store(command, src, dest, &result, why)
+        let mut buf = self.take_buffer();
+        let mut bad = false;
+        match self.values(command, src) {
+            Ok(a) => buf.extend(a.iter().map(|&v| {
+                let r = f(v);
+                bad |= not_finite(r);
+                r
+            })),
+            Err(e) => {
+                self.give_buffer(buf);
+                return Err(e);
+            }
+        }
+        self.store_buffer(command, src, dest, buf, !bad, why)
     }
 
     /// D = f(S) over the whole range at once, for functions computed several
-    /// points at a time (`sinfr`, `cosfr`).
+    /// points at a time (`sinfr`, `cosfr`): `f` appends one value a point.
     fn map1_block(
         &mut self,
         command: &'static str,
         src: i64,
         dest: i64,
         why: &'static str,
-        f: impl Fn(&[f64]) -> Vec<f64>,
+        f: impl Fn(&[f64], &mut Vec<f64>),
     ) -> FrameResult<()> {
         let dest = frame_number(command, dest)?;
-        let result = f(self.values(command, src)?);
-        self.store(command, src, dest, &result, why)
+        let mut buf = self.take_buffer();
+        match self.values(command, src) {
+            Ok(a) => f(a, &mut buf),
+            Err(e) => {
+                self.give_buffer(buf);
+                return Err(e);
+            }
+        }
+        self.store_buffer(command, src, dest, buf, false, why)
     }
 
-    /// D = f(A, B) point by point.
+    /// Checks that frames `a` and `b` exist, cover the range and share one
+    /// x step (point-by-point work on frames of different sampling is
+    /// refused).
+    fn same_sampling(&self, command: &'static str, a: i64, b: i64) -> FrameResult<()> {
+        self.source(command, a)?;
+        self.source(command, b)?;
+        let step_a = self.frames[a as usize]
+            .as_ref()
+            .map_or(0.0, |f| f.x_axis.step());
+        let step_b = self.frames[b as usize]
+            .as_ref()
+            .map_or(0.0, |f| f.x_axis.step());
+        if !sigproc::same_step(step_a, step_b) {
+            return Err(FrameError::Invalid {
+                command,
+                message: format!(
+                    "frames {a} and {b} have different x steps, {step_a} and {step_b}: \
+                     point-by-point work needs one sampling (resample or interp one first)"
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// D = f(A, B) point by point, the finite check in the same loop.
     fn map2(
         &mut self,
         command: &'static str,
@@ -486,28 +637,41 @@ impl Workspace {
         f: impl Fn(f64, f64) -> f64,
     ) -> FrameResult<()> {
         let dest = frame_number(command, dest)?;
-        let (first, second) = (a, b);
-        let a = self.values(command, a)?;
-        let b = self.values(command, b)?;
-        // Point-by-point work on frames of different sampling is refused.
-        let step_a = self.frames[first as usize]
-            .as_ref()
-            .map_or(0.0, |f| f.x_axis.step());
-        let step_b = self.frames[second as usize]
-            .as_ref()
-            .map_or(0.0, |f| f.x_axis.step());
-        if !sigproc::same_step(step_a, step_b) {
-            return Err(FrameError::Invalid {
-                command,
-                message: format!(
-                    "frames {first} and {second} have different x steps, {step_a} and {step_b}: \
-                     point-by-point work needs one sampling (resample or interp one first)"
-                ),
-            });
+        self.same_sampling(command, a, b)?;
+        let mut buf = self.take_buffer();
+        let mut bad = false;
+        {
+            let x = self.values(command, a).expect("checked");
+            let y = self.values(command, b).expect("checked");
+            buf.extend(x.iter().zip(y).map(|(&x, &y)| {
+                let r = f(x, y);
+                bad |= not_finite(r);
+                r
+            }));
         }
-        let result: Vec<f64> = a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect();
-        self.store(command, first, dest, &result, why)
+        self.store_buffer(command, a, dest, buf, !bad, why)
     }
+}
+
+/// Whether `v` is NaN or infinite, by its exponent bits (branch-free, so a
+/// loop that checks every value still vectorises).
+#[inline(always)]
+pub(crate) fn not_finite(v: f64) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    v.to_bits() & EXP == EXP
+}
+
+/// Whether every value is finite, four lanes at a time.
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    let mut bad = [false; 4];
+    let chunks = values.chunks_exact(4);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for (b, &v) in bad.iter_mut().zip(c) {
+            *b |= not_finite(v);
+        }
+    }
+    !(bad.iter().any(|&b| b) || tail.iter().any(|&v| not_finite(v)))
 }
 
 /// Checks a frame number is in 1..=MAX_FRAMES.

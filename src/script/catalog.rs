@@ -430,6 +430,7 @@ pub static COMMANDS: &[Command] = &[
         rules: "A negative value is an error naming the point.",
         register: |engine, shared| two_frames!(engine, shared, "sqrtfr", sqrtfr),
     },
+    super::calc::CALC,
     Command {
         name: "sinfr",
         signature: "sinfr(S, D, deg)",
@@ -446,6 +447,7 @@ pub static COMMANDS: &[Command] = &[
         rules: "As MAGIC's `cosfr 1 11 1`.",
         register: |engine, shared| trig!(engine, shared, "cosfr", cosfr),
     },
+    super::calc::SINCOSFR, super::calc::FOURIER,
     Command {
         name: "atanfr",
         signature: "atanfr(S, D, deg)",

@@ -8,6 +8,7 @@
 //! the macro's run and removes them after; variables the macro creates stay.
 
 mod args;
+mod calc;
 pub mod catalog;
 mod error;
 pub mod macros;
