@@ -15,6 +15,7 @@
 //! 9.8062 m/s²). `sind(x)` is bit for bit `sinfr`'s sine of degrees, and
 //! `atan2d` is `atan2fr`'s.
 
+use super::trig::sin_cos;
 use super::{frame_number, not_finite, FrameError, FrameResult, Workspace};
 use wide::f64x4;
 
@@ -66,6 +67,10 @@ enum Op {
     Pow,
     Call1(F1),
     Call2(F2),
+    /// The sine (false) or cosine (true) of a frame, from the chunk's
+    /// shared sine-and-cosine slot [`Program::trig`]: `sind(f5)` and
+    /// `cosd(f5)` in one formula cost one evaluation.
+    Trig(usize, bool),
 }
 
 /// A compiled formula.
@@ -76,6 +81,9 @@ pub struct Program {
     columns: Vec<usize>,
     /// The frames the formula names, in order of first use.
     frames: Vec<usize>,
+    /// (index into `frames`, in degrees) of every frame whose sine or
+    /// cosine the formula takes.
+    trig: Vec<(usize, bool)>,
     depth: usize,
 }
 
@@ -139,6 +147,7 @@ pub fn compile(formula: &str) -> FrameResult<Program> {
             ops: Vec::new(),
             columns: Vec::new(),
             frames: Vec::new(),
+            trig: Vec::new(),
             depth: 0,
         },
         depth: 0,
@@ -410,6 +419,7 @@ impl Parser<'_> {
                     ));
                 }
                 self.expect('(', &format!("after the function {name}"))?;
+                let start = self.program.ops.len();
                 self.expr()?;
                 if let Some(f) = f2 {
                     self.expect(',', &format!("between the two arguments of {name}"))?;
@@ -418,7 +428,29 @@ impl Parser<'_> {
                     self.emit(Op::Call2(f), column, 2)
                 } else {
                     self.expect(')', &format!("after the argument of {name}"))?;
-                    self.emit(Op::Call1(f1.expect("one")), column, 1)
+                    let f = f1.expect("one");
+                    // The sine or cosine of a frame alone: from the shared slot.
+                    if let (Some(Op::Frame(i)), true) = (
+                        self.program.ops.last().copied(),
+                        matches!(f, F1::Sin | F1::Cos | F1::Sind | F1::Cosd),
+                    ) {
+                        if self.program.ops.len() == start + 1 {
+                            self.program.ops.pop();
+                            self.program.columns.pop();
+                            self.depth -= 1;
+                            let key = (i, matches!(f, F1::Sind | F1::Cosd));
+                            let slot = match self.program.trig.iter().position(|&k| k == key) {
+                                Some(slot) => slot,
+                                None => {
+                                    self.program.trig.push(key);
+                                    self.program.trig.len() - 1
+                                }
+                            };
+                            let cos = matches!(f, F1::Cos | F1::Cosd);
+                            return self.emit(Op::Trig(slot, cos), column, 0);
+                        }
+                    }
+                    self.emit(Op::Call1(f), column, 1)
                 }
             }
             _ => Err(error_at(
@@ -487,10 +519,29 @@ fn lanes(x: &mut [f64], f: impl Fn(f64x4) -> f64x4) {
 impl Program {
     /// Runs the tape over one chunk: `sources[i]` is frame `frames[i]`'s
     /// values for these points; the result is left in `stack[0]`.
-    fn run_chunk(&self, sources: &[&[f64]], stack: &mut [[f64; CHUNK]], n: usize) {
+    fn run_chunk(
+        &self,
+        sources: &[&[f64]],
+        stack: &mut [[f64; CHUNK]],
+        trig: &mut [[[f64; CHUNK]; 2]],
+        n: usize,
+    ) {
+        for (&(i, degrees), slot) in self.trig.iter().zip(trig.iter_mut()) {
+            let [sines, cosines] = slot;
+            sin_cos(
+                &sources[i][..n],
+                if degrees { DEG } else { 1.0 },
+                &mut sines[..n],
+                &mut cosines[..n],
+            );
+        }
         let mut top = 0; // number of live stack levels
         for op in &self.ops {
             match *op {
+                Op::Trig(slot, cos) => {
+                    stack[top][..n].copy_from_slice(&trig[slot][usize::from(cos)][..n]);
+                    top += 1;
+                }
                 Op::Const(c) => {
                     stack[top][..n].fill(c);
                     top += 1;
@@ -530,6 +581,16 @@ impl Program {
             let v = match *op {
                 Op::Const(c) => c,
                 Op::Frame(i) => sources[i],
+                Op::Trig(slot, cos) => {
+                    let (i, degrees) = self.trig[slot];
+                    let f = match (degrees, cos) {
+                        (true, true) => F1::Cosd,
+                        (true, false) => F1::Sind,
+                        (false, true) => F1::Cos,
+                        (false, false) => F1::Sin,
+                    };
+                    scalar1(f, sources[i])
+                }
                 Op::Neg => -stack.pop()?,
                 Op::Call1(f) => scalar1(f, stack.pop()?),
                 _ => {
@@ -580,6 +641,7 @@ impl Workspace {
         let mut buf = self.take_buffer();
         buf.resize(range.len(), 0.0);
         let mut stack = vec![[0.0; CHUNK]; program.depth.max(1)];
+        let mut trig = vec![[[0.0; CHUNK]; 2]; program.trig.len()];
         let mut bad = false;
         let mut sources: Vec<&[f64]> = Vec::with_capacity(frames.len());
         {
@@ -602,7 +664,7 @@ impl Workspace {
                 let n = out.len();
                 sources.clear();
                 sources.extend(all.iter().map(|s| &s[start..start + n]));
-                program.run_chunk(&sources, &mut stack, n);
+                program.run_chunk(&sources, &mut stack, &mut trig, n);
                 for (o, &v) in out.iter_mut().zip(&stack[0][..n]) {
                     *o = v;
                     bad |= not_finite(v);
@@ -698,6 +760,21 @@ mod tests {
         w.mult(1, 12, 12).unwrap();
         w.sub(11, 12, 12).unwrap();
         assert!(w.values("t", 10).unwrap() == w.values("t", 12).unwrap());
+        // The shared slot: one per frame and unit, whatever the use.
+        let p = compile("sind(f2)*cosd(f2) + sin(f2) - cosd(f1) + sind(f2 + 0)").unwrap();
+        assert_eq!(p.trig, [(0, true), (0, false), (1, true)]);
+        w.calc(13, "sind(f2)*cosd(f2) + sin(f2) + cosd(f2 + 0) - cos(f1)")
+            .unwrap();
+        w.sinfr(2, 14, true).unwrap();
+        w.cosfr(2, 15, true).unwrap();
+        w.mult(14, 15, 14).unwrap();
+        w.sinfr(2, 15, false).unwrap();
+        w.add(14, 15, 14).unwrap();
+        w.cosfr(2, 15, true).unwrap();
+        w.add(14, 15, 14).unwrap();
+        w.cosfr(1, 15, false).unwrap();
+        w.sub(14, 15, 14).unwrap();
+        assert!(w.values("t", 13).unwrap() == w.values("t", 14).unwrap());
         // Points outside the range are zero in a new destination.
         assert_eq!(w.frame(10).unwrap().values[..2], [0.0, 0.0]);
         assert_eq!(w.frame(10).unwrap().values.len(), n - 2);

@@ -580,28 +580,6 @@ impl Workspace {
         self.store_buffer(command, src, dest, buf, !bad, why)
     }
 
-    /// D = f(S) over the whole range at once, for functions computed several
-    /// points at a time (`sinfr`, `cosfr`): `f` appends one value a point.
-    fn map1_block(
-        &mut self,
-        command: &'static str,
-        src: i64,
-        dest: i64,
-        why: &'static str,
-        f: impl Fn(&[f64], &mut Vec<f64>),
-    ) -> FrameResult<()> {
-        let dest = frame_number(command, dest)?;
-        let mut buf = self.take_buffer();
-        match self.values(command, src) {
-            Ok(a) => f(a, &mut buf),
-            Err(e) => {
-                self.give_buffer(buf);
-                return Err(e);
-            }
-        }
-        self.store_buffer(command, src, dest, buf, false, why)
-    }
-
     /// Checks that frames `a` and `b` exist, cover the range and share one
     /// x step (point-by-point work on frames of different sampling is
     /// refused).

@@ -2,7 +2,6 @@
 //! are in degrees, as in MAGIC's `sinfr 1 10 1`; 0 means radians.
 
 use super::{FrameResult, Workspace};
-use wide::f64x4;
 
 const IMPOSSIBLE: &str = "the input was not finite";
 
@@ -20,18 +19,36 @@ pub const MAX_HARMONICS: usize = 64;
 impl Workspace {
     /// `sinfr S D deg`: D = sin S.
     pub fn sinfr(&mut self, src: i64, dest: i64, degrees: bool) -> FrameResult<()> {
-        let k = to_radians(degrees);
-        self.map1_block("sinfr", src, dest, IMPOSSIBLE, |v, out| {
-            four_at_a_time(v, out, |x| (x * f64x4::splat(k)).sin())
-        })
+        self.sin_or_cos("sinfr", src, dest, degrees, false)
     }
 
     /// `cosfr S D deg`: D = cos S.
     pub fn cosfr(&mut self, src: i64, dest: i64, degrees: bool) -> FrameResult<()> {
-        let k = to_radians(degrees);
-        self.map1_block("cosfr", src, dest, IMPOSSIBLE, |v, out| {
-            four_at_a_time(v, out, |x| (x * f64x4::splat(k)).cos())
-        })
+        self.sin_or_cos("cosfr", src, dest, degrees, true)
+    }
+
+    fn sin_or_cos(
+        &mut self,
+        command: &'static str,
+        src: i64,
+        dest: i64,
+        degrees: bool,
+        cos: bool,
+    ) -> FrameResult<()> {
+        let dest = super::frame_number(command, dest)?;
+        self.source(command, src)?;
+        let (mut sines, mut cosines) = (self.take_buffer(), self.take_buffer());
+        let values = self.values(command, src).expect("checked");
+        sines.resize(values.len(), 0.0);
+        cosines.resize(values.len(), 0.0);
+        sin_cos(values, to_radians(degrees), &mut sines, &mut cosines);
+        let (keep, spare) = if cos {
+            (cosines, sines)
+        } else {
+            (sines, cosines)
+        };
+        self.give_buffer(spare);
+        self.store_buffer(command, src, dest, keep, false, IMPOSSIBLE)
     }
 
     /// `sincosfr S Ds Dc deg`: Ds = sin S and Dc = cos S in one pass (an
@@ -43,16 +60,13 @@ impl Workspace {
         let command = "sincosfr";
         let dsin = super::frame_number(command, dsin)?;
         let dcos = super::frame_number(command, dcos)?;
-        let k = f64x4::splat(to_radians(degrees));
         self.source(command, src)?;
         let mut sines = self.take_buffer();
         let mut cosines = self.take_buffer();
         let values = self.values(command, src).expect("checked");
-        for_each_four(values, |x, n| {
-            let (s, c) = (x * k).sin_cos();
-            sines.extend_from_slice(&s.to_array()[..n]);
-            cosines.extend_from_slice(&c.to_array()[..n]);
-        });
+        sines.resize(values.len(), 0.0);
+        cosines.resize(values.len(), 0.0);
+        sin_cos(values, to_radians(degrees), &mut sines, &mut cosines);
         self.check_finite(command, dsin, &sines, IMPOSSIBLE)?;
         self.check_finite(command, dcos, &cosines, IMPOSSIBLE)?;
         self.check_growth(command, &[dsin, dcos])?;
@@ -67,8 +81,10 @@ impl Workspace {
     /// recurrence sin((n+1)x) = sin nx cos x + cos nx sin x, cos((n+1)x) =
     /// cos nx cos x − sin nx sin x, which agrees with evaluating each
     /// harmonic directly to about 1e-15 for the 8 harmonics used (tested to
-    /// 1e-13 for 64).
+    /// 1e-13 for 64). Run 256 points at a time, harmonic by harmonic, so
+    /// the loops vectorise.
     pub fn fourier(&mut self, src: i64, dest: i64, p: &[f64], q: &[f64]) -> FrameResult<()> {
+        const CHUNK: usize = 256;
         let command = "fourier";
         let dest = super::frame_number(command, dest)?;
         if p.len() != q.len() || p.is_empty() || p.len() > MAX_HARMONICS {
@@ -82,25 +98,33 @@ impl Workspace {
                 ),
             });
         }
-        for (what, c) in p.iter().chain(q).map(|c| ("a coefficient", *c)) {
-            super::finite(command, what, c)?;
+        for c in p.iter().chain(q) {
+            super::finite(command, "a coefficient", *c)?;
         }
-        let k = f64x4::splat(to_radians(true));
+        self.source(command, src)?;
         let mut buf = self.take_buffer();
-        match self.values(command, src) {
-            Ok(values) => for_each_four(values, |x, n| {
-                let (s1, c1) = (x * k).sin_cos();
-                let (mut s, mut c) = (s1, c1);
-                let mut sum = f64x4::splat(p[0]) * s + f64x4::splat(q[0]) * c;
-                for (&pn, &qn) in p.iter().zip(q).skip(1) {
-                    (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
-                    sum += f64x4::splat(pn) * s + f64x4::splat(qn) * c;
+        let values = self.values(command, src).expect("checked");
+        buf.resize(values.len(), 0.0);
+        let (mut s1, mut c1) = ([0.0; CHUNK], [0.0; CHUNK]);
+        let (mut s, mut c) = ([0.0; CHUNK], [0.0; CHUNK]);
+        for (x, out) in values.chunks(CHUNK).zip(buf.chunks_mut(CHUNK)) {
+            let n = x.len();
+            let (s1, c1) = (&mut s1[..n], &mut c1[..n]);
+            let (s, c) = (&mut s[..n], &mut c[..n]);
+            sin_cos(x, to_radians(true), s1, c1);
+            s.copy_from_slice(s1);
+            c.copy_from_slice(c1);
+            let (p0, q0) = (p[0], q[0]);
+            for i in 0..n {
+                out[i] = p0 * s[i] + q0 * c[i];
+            }
+            for (&pn, &qn) in p.iter().zip(q).skip(1) {
+                for i in 0..n {
+                    let (sn, cn) = (s[i] * c1[i] + c[i] * s1[i], c[i] * c1[i] - s[i] * s1[i]);
+                    s[i] = sn;
+                    c[i] = cn;
+                    out[i] += pn * sn + qn * cn;
                 }
-                buf.extend_from_slice(&sum.to_array()[..n]);
-            }),
-            Err(e) => {
-                self.give_buffer(buf);
-                return Err(e);
             }
         }
         self.store_buffer(command, src, dest, buf, false, "the series overflowed")
@@ -119,27 +143,77 @@ impl Workspace {
     }
 }
 
-/// Calls `f` with every four values (the tail padded with zeros) and how
-/// many of the four are real, so every point goes through the same
-/// arithmetic wherever it sits.
-fn for_each_four(values: &[f64], mut f: impl FnMut(f64x4, usize)) {
-    let chunks = values.chunks_exact(4);
-    let tail = chunks.remainder();
-    for c in chunks {
-        f(f64x4::from([c[0], c[1], c[2], c[3]]), 4);
+/// sin(x·k) and cos(x·k) of every value: the operations of `wide`'s
+/// `f64x4::sin_cos` as this crate builds it (SSE2, no FMA: Agner Fog's VCL
+/// reduction and polynomials), one lane at a time so that the compiler
+/// vectorises the loop for the widest unit the CPU has (AVX2 when present,
+/// chosen at run time). IEEE arithmetic without contraction gives the same
+/// bits at any width, so this is `sinfr`/`cosfr` bit for bit (tested).
+pub(crate) fn sin_cos(x: &[f64], k: f64, sines: &mut [f64], cosines: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            unsafe { sin_cos_avx2(x, k, sines, cosines) };
+            return;
+        }
     }
-    if !tail.is_empty() {
-        let mut padded = [0.0; 4];
-        padded[..tail.len()].copy_from_slice(tail);
-        f(f64x4::from(padded), tail.len());
-    }
+    sin_cos_lanes(x, k, sines, cosines);
 }
 
-/// Applies a four-lane function to every value, appending to `out`. `wide`'s
-/// sin and cos agree with libm's to 2.2e-16 and take 5.7 ns a value against
-/// 9.1 here.
-fn four_at_a_time(values: &[f64], out: &mut Vec<f64>, f: impl Fn(f64x4) -> f64x4) {
-    for_each_four(values, |x, n| out.extend_from_slice(&f(x).to_array()[..n]));
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn sin_cos_avx2(x: &[f64], k: f64, sines: &mut [f64], cosines: &mut [f64]) {
+    sin_cos_lanes(x, k, sines, cosines);
+}
+
+#[inline(always)]
+fn sin_cos_lanes(x: &[f64], k: f64, sines: &mut [f64], cosines: &mut [f64]) {
+    const P0S: f64 = -1.66666666666666307295E-1;
+    const P1S: f64 = 8.33333333332211858878E-3;
+    const P2S: f64 = -1.98412698295895385996E-4;
+    const P3S: f64 = 2.75573136213857245213E-6;
+    const P4S: f64 = -2.50507477628578072866E-8;
+    const P5S: f64 = 1.58962301576546568060E-10;
+    const P0C: f64 = 4.16666666666665929218E-2;
+    const P1C: f64 = -1.38888888888730564116E-3;
+    const P2C: f64 = 2.48015872888517045348E-5;
+    const P3C: f64 = -2.75573141792967388112E-7;
+    const P4C: f64 = 2.08757008419747316778E-9;
+    const P5C: f64 = -1.13585365213876817300E-11;
+    const DP1: f64 = 7.853981554508209228515625E-1 * 2.;
+    const DP2: f64 = 7.94662735614792836714E-9 * 2.;
+    const DP3: f64 = 3.06161699786838294307E-17 * 2.;
+    const TWO_OVER_PI: f64 = 2.0 / std::f64::consts::PI;
+    // 2^52: adding and subtracting it rounds to an integer (wide's SSE2 round).
+    const MAGIC: f64 = 4503599627370496.0;
+    const SIGN: u64 = 1 << 63;
+    let n = x.len().min(sines.len()).min(cosines.len());
+    for i in 0..n {
+        let v = x[i] * k;
+        let xa = v.abs();
+        let y = (xa * TWO_OVER_PI + MAGIC) - MAGIC;
+        let q = y as i64;
+        let r = ((xa - y * DP1) - y * DP2) - y * DP3;
+        let x2 = r * r;
+        let x4 = x2 * x2;
+        let x8 = x4 * x4;
+        // wide's polynomial_5: (c3 z + c2) z² + ((c5 z + c4) z⁴ + (c1 z + c0)), z = x².
+        let ps = (P3S * x2 + P2S) * x4 + ((P5S * x2 + P4S) * x8 + (P1S * x2 + P0S));
+        let pc = (P3C * x2 + P2C) * x4 + ((P5C * x2 + P4C) * x8 + (P1C * x2 + P0C));
+        let mut s = (r * x2) * ps + r;
+        let mut c = x4 * pc + (1.0 - x2 * 0.5);
+        if q > 0x80000000000000 {
+            s = 0.0;
+            c = 1.0;
+        }
+        let swap = q & 1 != 0;
+        let (sin1, cos1) = if swap { (c, s) } else { (s, c) };
+        let sign_sin = ((q << 62) as u64 ^ v.to_bits()) & SIGN;
+        let sign_cos = ((q.wrapping_add(1) & 2) << 62) as u64;
+        sines[i] = f64::from_bits(sin1.to_bits() ^ sign_sin);
+        cosines[i] = f64::from_bits(cos1.to_bits() ^ sign_cos);
+    }
 }
 
 #[cfg(test)]
@@ -163,6 +237,29 @@ mod tests {
                 (c[i] - v.cos()).abs() <= 4.5e-16 * v.abs().max(1.0),
                 "cos at {v}"
             );
+        }
+    }
+
+    #[test]
+    fn the_vectorised_sine_and_cosine_are_wides_bit_for_bit() {
+        let mut x: Vec<f64> = (0..20_000).map(|i| (i as f64 - 10_000.0) * 0.731).collect();
+        x.extend([
+            0.0, -0.0, 90.0, 180.0, -270.0, 45.0, 1e-300, 5e-324, 1e6, -3.6e7, 1e15,
+        ]);
+        for k in [std::f64::consts::PI / 180.0, 1.0] {
+            let mut s = vec![0.0; x.len()];
+            let mut c = vec![0.0; x.len()];
+            super::sin_cos(&x, k, &mut s, &mut c);
+            let mut s2 = vec![0.0; x.len()];
+            let mut c2 = vec![0.0; x.len()];
+            super::sin_cos_lanes(&x, k, &mut s2, &mut c2);
+            for (i, &v) in x.iter().enumerate() {
+                let (ws, wc) = (wide::f64x4::splat(v) * wide::f64x4::splat(k)).sin_cos();
+                assert_eq!(s[i].to_bits(), ws.to_array()[0].to_bits(), "sin {v}");
+                assert_eq!(c[i].to_bits(), wc.to_array()[0].to_bits(), "cos {v}");
+                assert_eq!(s2[i].to_bits(), s[i].to_bits(), "{v}");
+                assert_eq!(c2[i].to_bits(), c[i].to_bits(), "{v}");
+            }
         }
     }
 
