@@ -80,7 +80,7 @@ fn main() {
     // 1. The dump.
     let mut s = session(&data, &out);
     let ast = s.compile_file(&watson).expect("compile");
-    s.run_ast(&ast).expect("watson");
+    let _ = s.run_ast(&ast).expect("watson");
     let frames: Vec<i64> = (1..=40).collect();
     let csv = out.join("dump.csv");
     let dump = time(30, || s.workspace().writecsv(&csv, &frames).expect("dump"));
@@ -107,13 +107,13 @@ fn main() {
         .unwrap();
     s.set_var("freq", freq);
     let accs_ms = time(50, || {
-        s.run_ast(&accs).expect("accs");
+        let _ = s.run_ast(&accs).expect("accs");
     });
     println!("accs: 2048 points, in process (Rhai macro): {accs_ms:.3} ms");
 
     // 3. calc against commands and NumPy at 1 M points.
     let n = 1_000_000usize;
-    let mut s = session(&data, &out);
+    let s = session(&data, &out);
     {
         let mut ws = s.workspace_mut();
         ws.set_max_values(64 * n);

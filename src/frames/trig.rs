@@ -167,6 +167,8 @@ unsafe fn sin_cos_avx2(x: &[f64], k: f64, sines: &mut [f64], cosines: &mut [f64]
     sin_cos_lanes(x, k, sines, cosines);
 }
 
+// The constants are wide's (VCL's) as written there, digits beyond f64 included.
+#[allow(clippy::excessive_precision)]
 #[inline(always)]
 fn sin_cos_lanes(x: &[f64], k: f64, sines: &mut [f64], cosines: &mut [f64]) {
     const P0S: f64 = -1.66666666666666307295E-1;
