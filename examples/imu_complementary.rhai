@@ -6,9 +6,12 @@
 //   magic run examples/imu_complementary.rhai --data TRIAL
 //
 // TRIAL is a pitching-table trial (plate 0) holding imu.csv: a header row
-// `t,ax,az,gy` and then rows at a steady rate (100 Hz here), `#` lines
-// ignored: t in seconds on the logger's own clock, ax and az the fore-aft
-// and vertical specific force (m/s²), gy the pitch rate (deg/s).
+// holding at least `t,ax,az,gy` and then rows at a steady rate (100 Hz
+// here), `#` lines ignored: t in seconds on the logger's own clock, ax and
+// az the specific force (m/s²) along the forward and down axes (az ≈ −g at
+// rest and level, as `sensors/mems_imu.toml` logs it), gy the rate about
+// the right axis, the pitch rate (deg/s). examples/imu_fusion.rhai is the
+// full attitude filter.
 // tests/imu_example.rs writes one from a simulated trial's truth.
 
 let fc = if is_def_var("fc") { fc } else { 0.02 };   // crossover (Hz)
@@ -29,6 +32,7 @@ readcsv(71, "imu.csv", "az", "t");
 readcsv(72, "imu.csv", "gy", "t");
 let dt = xstep(72);
 point(1, n);                          // element-wise commands work on a range
+multc(71, -1, 71);                    // up, not down: the tilt is atan2(ax, −az)
 
 // Accelerometer pitch: right at low frequency, disturbed by the arm.
 atan2fr(70, 71, 73, 1);

@@ -55,7 +55,8 @@ fn imu_complementary_filter_matches_accs_pitch() {
             "{},{},{},{}",
             1000.0 + times[i],
             ax[i] + 0.02 * normal(&mut rng),
-            az[i] + 0.02 * normal(&mut rng),
+            // Forward-right-down axes, as sensors/mems_imu.toml logs: az ≈ −g.
+            -az[i] + 0.02 * normal(&mut rng),
             gy[i] + 0.3 + 0.05 * normal(&mut rng),
         )
         .unwrap();
