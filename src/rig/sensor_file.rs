@@ -17,7 +17,7 @@ use std::path::Path;
 use toml::Spanned;
 
 /// The shipped sensor files: (name, text).
-pub const SHIPPED: [(&str, &str); 6] = [
+pub const SHIPPED: &[(&str, &str)] = &[
     ("gyro", include_str!("../../sensors/gyro.toml")),
     ("watson", include_str!("../../sensors/watson.toml")),
     ("humino", include_str!("../../sensors/humino.toml")),
@@ -127,7 +127,11 @@ impl SensorDef {
             .ok_or_else(|| {
                 format!(
                     "unknown sensor '{name}' (shipped: {}; or give --sensor-file FILE)",
-                    SHIPPED.map(|(n, _)| n).join(", ")
+                    SHIPPED
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )
             })?;
         SensorDef::parse(text, &format!("sensors/{name}.toml")).map_err(|e| e.to_string())
