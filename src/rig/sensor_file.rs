@@ -1146,7 +1146,7 @@ mod tests {
     fn every_shipped_file_parses() {
         for (name, _) in SHIPPED {
             let def = SensorDef::shipped(name).unwrap();
-            assert_eq!(def.name, name);
+            assert_eq!(def.name, *name);
         }
     }
 
