@@ -569,9 +569,12 @@ fn register_macro_call(
         symbols.push(")".into());
     }
     let shared = shared.clone();
-    let name = def.name.clone();
-    let origin = def.origin.clone();
-    let params = def.params.clone();
+    let site = MacroSite {
+        name: def.name.clone(),
+        origin: def.origin.clone(),
+        params: def.params.clone(),
+        depths,
+    };
     engine
         .register_custom_syntax(
             symbols,
@@ -582,8 +585,9 @@ fn register_macro_call(
                 for input in inputs {
                     values.push(context.eval_expression_tree(input)?);
                 }
-                if params.is_empty() {
+                if site.params.is_empty() {
                     if !values[0].is_unit() {
+                        let name = &site.name;
                         return Err(Box::new(EvalAltResult::ErrorRuntime(
                             format!("macro {name} takes no arguments: call it as `{name}()`")
                                 .into(),
@@ -592,9 +596,7 @@ fn register_macro_call(
                     }
                     values.clear();
                 }
-                run_macro(
-                    context, &shared, &name, &origin, &params, values, position, depths,
-                )
+                run_macro(context, &shared, &site, values, position)
             },
         )
         .map_err(|e| e.to_string())?;
@@ -608,21 +610,34 @@ struct Depths {
     calls: usize,
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What a macro's call syntax knows of the macro it calls.
+struct MacroSite {
+    name: String,
+    /// The file it came from, for errors.
+    origin: String,
+    params: Vec<String>,
+    depths: Depths,
+}
+
+/// Runs the macro of `site` in the caller's scope: binds the parameters,
+/// evaluates its AST, keeps what it defined and drops the parameters.
 fn run_macro(
     context: &mut EvalContext,
     shared: &Rc<Shared>,
-    name: &str,
-    origin: &str,
-    params: &[String],
+    site: &MacroSite,
     values: Vec<Dynamic>,
     position: Position,
-    depths: Depths,
 ) -> Result<Dynamic, Box<EvalAltResult>> {
+    let MacroSite {
+        name,
+        origin,
+        params,
+        depths,
+    } = site;
     let ast = shared
         .macros
         .borrow()
-        .get(name)
+        .get(name.as_str())
         .cloned()
         .expect("every registered macro is compiled");
     let depth = shared.macro_depth.get();
