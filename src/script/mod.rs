@@ -206,9 +206,15 @@ impl Session {
                 ))
             })?;
         }
-        // Compile only after every macro's call syntax is known: macros call macros.
+        // Compile only after every macro's call syntax is known: macros call
+        // macros. The built-in ones (tested to compile) wait for their
+        // first call, so a script that calls none does not pay for them;
+        // a user's macro is compiled now, so its errors show at once.
         for def in &macro_defs {
             sources.insert(def.origin.clone(), def.text.clone());
+            if def.builtin {
+                continue;
+            }
             refuse_dotted_macro(&def.origin, &def.text, &macro_defs, &sources)?;
             let mut ast = engine.compile(&def.text).map_err(|e| {
                 ScriptError::from_parse(&macro_arity(e, &macro_defs), &def.origin, &sources)
@@ -574,6 +580,7 @@ fn register_macro_call(
         origin: def.origin.clone(),
         params: def.params.clone(),
         depths,
+        text: def.text.clone(),
     };
     engine
         .register_custom_syntax(
@@ -617,6 +624,8 @@ struct MacroSite {
     origin: String,
     params: Vec<String>,
     depths: Depths,
+    /// Its source, for a built-in macro compiled at its first call.
+    text: String,
 }
 
 /// Runs the macro of `site` in the caller's scope: binds the parameters,
@@ -633,13 +642,26 @@ fn run_macro(
         origin,
         params,
         depths,
+        ..
     } = site;
-    let ast = shared
-        .macros
-        .borrow()
-        .get(name.as_str())
-        .cloned()
-        .expect("every registered macro is compiled");
+    let compiled = shared.macros.borrow().get(name.as_str()).cloned();
+    let ast = match compiled {
+        Some(ast) => ast,
+        None => {
+            // A built-in macro's first call: compile it with the session's
+            // engine (every macro's call syntax is registered by now).
+            let mut ast = context.engine().compile(&site.text).map_err(|e| {
+                Box::new(EvalAltResult::ErrorRuntime(
+                    format!("macro {name} ({origin}) does not compile: {e}").into(),
+                    position,
+                ))
+            })?;
+            ast.set_source(origin.as_str());
+            let ast = Rc::new(ast);
+            shared.macros.borrow_mut().insert(name.clone(), ast.clone());
+            ast
+        }
+    };
     let depth = shared.macro_depth.get();
     if depth >= depths.macros {
         return Err(Box::new(EvalAltResult::ErrorRuntime(
@@ -714,6 +736,22 @@ fn run_macro(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_built_in_macro_compiles_and_passes_the_load_checks() {
+        // Built-in macros are compiled at their first call, so check here
+        // what loading checks for a user's macro.
+        let s = Session::new(SessionOptions::default()).unwrap();
+        let builtins: Vec<&MacroDef> = s.macro_defs.iter().filter(|d| d.builtin).collect();
+        assert!(builtins.len() >= 9, "{} built-in macros", builtins.len());
+        for def in builtins {
+            refuse_dotted_macro(&def.origin, &def.text, &s.macro_defs, &s.sources)
+                .unwrap_or_else(|e| panic!("{}: {}", def.name, e.message));
+            s.engine
+                .compile(&def.text)
+                .unwrap_or_else(|e| panic!("{} does not compile: {e}", def.name));
+        }
+    }
 
     #[test]
     fn a_macro_after_a_dot_is_found_outside_strings_and_comments() {
