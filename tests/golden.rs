@@ -398,3 +398,55 @@ fn no_series_pixel_lies_outside_the_plot_area() {
         );
     }
 }
+
+/// `magic paper --residuals`: Fig. 7 with measured − calculated under it.
+/// The residual is recomputed here from the trial's frames 56 and 30 over
+/// the figure's window, and the legend's rms and max are checked against it.
+#[test]
+fn a_residual_panel_shows_measured_less_calculated_with_its_rms() {
+    let trials = simulated();
+    let spec = build_figure(7, trials).unwrap();
+    let with = spec
+        .with_residual_panel()
+        .expect("Fig. 7 compares two curves");
+    assert_eq!(with.figure.panel_count(), 2);
+    let residual = with
+        .figure
+        .series
+        .iter()
+        .find(|s| s.panel == 1)
+        .expect("a residual series");
+    let t = &trials[figure_trials(7).unwrap()[0]];
+    let (m, c) = (&t.frames[&56], &t.frames[&30]);
+    // The window's samples: each residual x is one of the trial's times.
+    let expected: Vec<f64> = residual
+        .x
+        .iter()
+        .map(|x| {
+            let i = t.x.iter().position(|tx| tx == x).expect("a trial time");
+            m[i] - c[i]
+        })
+        .collect();
+    for (got, want) in residual.y.iter().zip(&expected) {
+        assert!((got - want).abs() < 1e-12, "{got} against {want}");
+    }
+    let rms = (expected.iter().map(|r| r * r).sum::<f64>() / expected.len() as f64).sqrt();
+    // The legend gives it to three significant figures.
+    let shown: f64 = residual.label["measured − calculated (rms ".len()..]
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (shown / rms - 1.0).abs() < 0.005,
+        "{} (rms {rms})",
+        residual.label
+    );
+    // It renders; spectra have no measured-and-calculated pair.
+    assert!(with.figure.render_png().is_ok());
+    assert!(build_figure(5, trials)
+        .unwrap()
+        .with_residual_panel()
+        .is_none());
+}

@@ -15,6 +15,7 @@ fn paper_writes_every_figure_and_both_reports() {
             out_dir: dir.clone(),
             threads: 0,
             svg: true,
+            residuals: false,
         },
         &|p| heard.lock().unwrap().push(p),
     )
@@ -394,6 +395,7 @@ fn report_html_renders_in_a_headless_browser() {
         out_dir: dir.clone(),
         threads: 0,
         svg: false,
+        residuals: false,
     })
     .expect("paper generation succeeds");
     let url = format!("file://{}", report.report_html.display());

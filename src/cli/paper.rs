@@ -17,6 +17,9 @@ pub struct PaperArgs {
     /// Also write each figure as SVG (figNN.svg) beside its PNG, for print.
     #[arg(long)]
     svg: bool,
+    /// Draw a residual panel (measured − calculated, rms and max) under each comparison.
+    #[arg(long)]
+    residuals: bool,
 }
 
 pub fn paper(args: PaperArgs) -> Result<(), String> {
@@ -24,6 +27,7 @@ pub fn paper(args: PaperArgs) -> Result<(), String> {
         out_dir: args.out,
         threads: args.threads,
         svg: args.svg,
+        residuals: args.residuals,
     };
     let report = if args.quiet {
         crate::paper::generate(&options)?

@@ -44,6 +44,51 @@ impl FigureSpec {
         f.caption.clear();
         f
     }
+
+    /// The figure with a residual panel under it: measured (the first
+    /// triangles series) less calculated (the first solid curve on the same
+    /// instants), its rms and largest magnitude in the legend. `None` for a
+    /// figure with no such pair (spectra) or already in panels.
+    pub fn with_residual_panel(&self) -> Option<FigureSpec> {
+        use crate::plot::Style;
+        let fig = &self.figure;
+        if fig.panel_count() > 1 {
+            return None;
+        }
+        let measured = fig.series.iter().find(|s| s.style == Style::Triangles)?;
+        let calculated = fig
+            .series
+            .iter()
+            .find(|s| s.style == Style::Line && s.x == measured.x)?;
+        let residual: Vec<f64> = measured
+            .y
+            .iter()
+            .zip(&calculated.y)
+            .map(|(m, c)| m - c)
+            .collect();
+        let rms = (residual.iter().map(|r| r * r).sum::<f64>() / residual.len() as f64).sqrt();
+        let max = residual.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        let mut spec = self.clone();
+        let f = &mut spec.figure;
+        let unit = f.y_left.label.clone();
+        f.select_panel(1);
+        f.set_y_label(format!("Residual, {unit}"));
+        f.push_series(
+            Series::line(
+                format!("measured − calculated (rms {}, max {})", sig(rms), sig(max)),
+                measured.x.clone(),
+                residual,
+            )
+            .with_color(crate::plot::cycle_colour(1)),
+        );
+        f.push_ref_line(RefLine::new(0.0));
+        f.caption.push_str(&format!(
+            " Lower panel: measured − calculated, rms {}, largest {}.",
+            sig(rms),
+            sig(max)
+        ));
+        Some(spec)
+    }
 }
 
 const GREY: Rgb = Rgb(110, 110, 110);

@@ -27,6 +27,8 @@ pub struct PaperOptions {
     pub threads: usize,
     /// Also write each report figure as SVG (figNN.svg), for print.
     pub svg: bool,
+    /// Draw a residual panel (measured − calculated) under each comparison.
+    pub residuals: bool,
 }
 
 impl Default for PaperOptions {
@@ -35,6 +37,7 @@ impl Default for PaperOptions {
             out_dir: PathBuf::from("out/paper"),
             threads: 0,
             svg: false,
+            residuals: false,
         }
     }
 }
@@ -340,7 +343,14 @@ pub fn generate_with_progress(
         trials.insert(r.def.key, r);
     }
 
-    let specs = figures::build_all(&trials)?;
+    let mut specs = figures::build_all(&trials)?;
+    if options.residuals {
+        for spec in &mut specs {
+            if let Some(with) = spec.with_residual_panel() {
+                *spec = with;
+            }
+        }
+    }
     let rendered = parallel(
         &pool,
         &specs,
