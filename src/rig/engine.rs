@@ -6,7 +6,7 @@
 //! exact kinematics. For the memo's sensors the shipped files give the same
 //! bytes as the built-in models (`simulate::run_builtin`).
 
-use super::calibration::{self, Calibration};
+use super::calibration;
 use super::channel::{body_to_frd, CaseInputs, ChannelDef, Lag, Recording, RunningChannel};
 use super::constants::{
     ARM_ENCODER_LIMIT, ARM_RADIUS_M, FILTER_CORNER_HZ, FILTER_ORDER, GRAVITY_M_S2, SAMPLE_HZ,
@@ -17,15 +17,14 @@ use super::record::*;
 use super::rotation::{attitude, body_to_lab};
 use super::sensor_file::{column, Mount, SensorDef};
 use super::simulate::{
-    draw_parameters_for, gaussian, plant_flybacks, rng, truth_row, PREROLL_S, STREAM_NOISE,
+    draw_parameters_for, plant_flybacks, rng, truth_row, Recorder, PREROLL_S, STREAM_NOISE,
 };
 use super::spec::{SensorKind, TableKind, TrialSpec};
-use super::{ChannelData, RigError, Trial};
+use super::{RigError, Trial};
 use crate::budget::Budget;
 use crate::dsp::butterworth::LowPass;
 use crate::dsp::delay::wrap_deg_360;
 use nalgebra::Vector3;
-use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -464,48 +463,8 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
 
     // White noise at the A/D, then quantisation through each calibration.
     let mut noise_rng = rng(spec.seed, STREAM_NOISE);
-    let mut channel_records = BTreeMap::new();
-    let mut outputs = Vec::new();
-    let mut quantise = |file: &str,
-                        quantity: &str,
-                        units: &str,
-                        filtered: bool,
-                        cal: Calibration,
-                        values: &[f64],
-                        noise_rms: f64,
-                        rng: &mut ChaCha8Rng| {
-        let counts_f: Vec<f64> = values
-            .iter()
-            .map(|&v| {
-                let noisy = if noise_rms > 0.0 {
-                    v + noise_rms * gaussian(rng)
-                } else {
-                    v
-                };
-                cal.to_counts(noisy)
-            })
-            .collect();
-        let clipped = counts_f
-            .iter()
-            .filter(|c| c.round() < i16::MIN as f64 || c.round() > i16::MAX as f64)
-            .count();
-        channel_records.insert(
-            file.to_string(),
-            ChannelRecord {
-                quantity: quantity.to_string(),
-                units: units.to_string(),
-                filtered,
-                calibration: cal,
-                noise_rms,
-                clipped,
-            },
-        );
-        outputs.push(ChannelData {
-            file_name: file.to_string(),
-            counts: crate::io::mg2::to_counts(&counts_f),
-        });
-    };
-    quantise(
+    let mut recorder = Recorder::default();
+    recorder.record(
         "roti.mg2",
         "arm angle θ (unfiltered)",
         "deg",
@@ -515,7 +474,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
         0.0,
         &mut noise_rng,
     );
-    quantise(
+    recorder.record(
         "phi.mg2",
         "table angle φ",
         "deg",
@@ -533,7 +492,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
             quantity,
         } = &ch.def.recording
         {
-            quantise(
+            recorder.record(
                 file,
                 quantity,
                 ch.def.senses.units(),
@@ -546,6 +505,10 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
         }
     }
 
+    let Recorder {
+        records: channel_records,
+        mut outputs,
+    } = recorder;
     let flyback = plant_flybacks(spec.seed, &mut outputs[0].counts, &arm_angle_deg);
     let logger = def.logger.as_ref().map(|l| LoggerRecord {
         file: l.file.clone(),

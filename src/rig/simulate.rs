@@ -169,49 +169,9 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
 
     // White noise at the A/D, then quantisation through each macro's inverse calibration.
     let mut noise_rng = rng(spec.seed, STREAM_NOISE);
-    let mut channel_records = BTreeMap::new();
-    let mut outputs = Vec::new();
-    let mut quantise = |file: &str,
-                        quantity: &str,
-                        units: &str,
-                        filtered: bool,
-                        cal: Calibration,
-                        values: &[f64],
-                        noise_rms: f64,
-                        rng: &mut ChaCha8Rng| {
-        let counts_f: Vec<f64> = values
-            .iter()
-            .map(|&v| {
-                let noisy = if noise_rms > 0.0 {
-                    v + noise_rms * gaussian(rng)
-                } else {
-                    v
-                };
-                cal.to_counts(noisy)
-            })
-            .collect();
-        let clipped = counts_f
-            .iter()
-            .filter(|c| c.round() < i16::MIN as f64 || c.round() > i16::MAX as f64)
-            .count();
-        channel_records.insert(
-            file.to_string(),
-            ChannelRecord {
-                quantity: quantity.to_string(),
-                units: units.to_string(),
-                filtered,
-                calibration: cal,
-                noise_rms,
-                clipped,
-            },
-        );
-        outputs.push(ChannelData {
-            file_name: file.to_string(),
-            counts: crate::io::mg2::to_counts(&counts_f),
-        });
-    };
+    let mut recorder = Recorder::default();
     // Encoders: ±0.5 count quantisation only.
-    quantise(
+    recorder.record(
         "roti.mg2",
         "arm angle θ (unfiltered)",
         "deg",
@@ -221,7 +181,7 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
         0.0,
         &mut noise_rng,
     );
-    quantise(
+    recorder.record(
         "phi.mg2",
         "table angle φ",
         "deg",
@@ -233,7 +193,7 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
     );
     for (channel, values) in channels.iter().zip(&sampled[1..]) {
         let (quantity, units) = channel_quantity(channel.file_name, spec);
-        quantise(
+        recorder.record(
             channel.file_name,
             quantity,
             units,
@@ -245,6 +205,10 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
         );
     }
 
+    let Recorder {
+        records: channel_records,
+        mut outputs,
+    } = recorder;
     let flyback = plant_flybacks(spec.seed, &mut outputs[0].counts, &arm_angle_deg);
     let record = TrialRecord {
         format: TRIAL_FORMAT.to_string(),
@@ -299,6 +263,62 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
         truth_frd: Vec::new(),
         logs: Vec::new(),
     })
+}
+
+/// The channel files of a trial as the data system writes them, and what
+/// trial.toml records of each: white noise at the A/D, then quantisation
+/// through the channel's calibration, counts past ±32767 clipped (and
+/// counted). Both the built-in sensors and sensor files record through it.
+#[derive(Default)]
+pub(super) struct Recorder {
+    pub records: BTreeMap<String, ChannelRecord>,
+    pub outputs: Vec<ChannelData>,
+}
+
+impl Recorder {
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn record(
+        &mut self,
+        file: &str,
+        quantity: &str,
+        units: &str,
+        filtered: bool,
+        cal: Calibration,
+        values: &[f64],
+        noise_rms: f64,
+        rng: &mut ChaCha8Rng,
+    ) {
+        let counts_f: Vec<f64> = values
+            .iter()
+            .map(|&v| {
+                let noisy = if noise_rms > 0.0 {
+                    v + noise_rms * gaussian(rng)
+                } else {
+                    v
+                };
+                cal.to_counts(noisy)
+            })
+            .collect();
+        let clipped = counts_f
+            .iter()
+            .filter(|c| c.round() < i16::MIN as f64 || c.round() > i16::MAX as f64)
+            .count();
+        self.records.insert(
+            file.to_string(),
+            ChannelRecord {
+                quantity: quantity.to_string(),
+                units: units.to_string(),
+                filtered,
+                calibration: cal,
+                noise_rms,
+                clipped,
+            },
+        );
+        self.outputs.push(ChannelData {
+            file_name: file.to_string(),
+            counts: crate::io::mg2::to_counts(&counts_f),
+        });
+    }
 }
 
 fn channel_quantity(file: &str, spec: &TrialSpec) -> (&'static str, &'static str) {
