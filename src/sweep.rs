@@ -121,14 +121,7 @@ impl SweepSensor for MemoSensor {
     }
 
     fn check(&self, table_hz: f64, options: &SweepOptions) -> Result<(), String> {
-        // The options every trial shares first (with the table still), so
-        // an error about them does not blame a frequency.
-        self.spec(0.0, options)
-            .validate()
-            .map_err(|e| format!("error: {e}"))?;
-        self.spec(table_hz, options)
-            .validate()
-            .map_err(|e| format!("error: --table-hz {table_hz}: {e}"))
+        check_spec(|f| self.spec(f, options).validate(), table_hz)
     }
 
     fn simulate(&self, table_hz: f64, options: &SweepOptions) -> Result<Trial, String> {
@@ -253,12 +246,7 @@ impl SweepSensor for FileSensor {
     }
 
     fn check(&self, table_hz: f64, options: &SweepOptions) -> Result<(), String> {
-        self.spec(0.0, options)
-            .validate()
-            .map_err(|e| format!("error: {e}"))?;
-        self.spec(table_hz, options)
-            .validate()
-            .map_err(|e| format!("error: --table-hz {table_hz}: {e}"))
+        check_spec(|f| self.spec(f, options).validate(), table_hz)
     }
 
     fn simulate(&self, table_hz: f64, options: &SweepOptions) -> Result<Trial, String> {
@@ -308,6 +296,17 @@ impl SweepSensor for FileSensor {
             _ => None,
         }
     }
+}
+
+/// Checks a trial's parameters: those every trial shares first (with the
+/// table still), so an error about them does not blame a frequency, then
+/// those at `table_hz`.
+fn check_spec<E: std::fmt::Display>(
+    validate: impl Fn(f64) -> Result<(), E>,
+    table_hz: f64,
+) -> Result<(), String> {
+    validate(0.0).map_err(|e| format!("error: {e}"))?;
+    validate(table_hz).map_err(|e| format!("error: --table-hz {table_hz}: {e}"))
 }
 
 /// ẍ + 2ζẋ + ω0²x = ω0²u at s = iω: ω0² / (ω0² − ω² + 2iζω). Its modulus is
