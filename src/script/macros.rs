@@ -225,6 +225,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_macros_folder_and_the_built_in_list_agree() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/macros");
+        let mut files: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".rhai"))
+            .collect();
+        files.sort();
+        let mut listed: Vec<String> = BUILTIN.iter().map(|(n, _)| format!("{n}.rhai")).collect();
+        listed.sort();
+        assert_eq!(
+            files, listed,
+            "macros/ and macros::BUILTIN list different macros"
+        );
+        for (name, text) in BUILTIN {
+            let header = text.lines().next().unwrap_or_default();
+            assert!(
+                header == format!("// macro {name}")
+                    || header.starts_with(&format!("// macro {name} ")),
+                "{name}.rhai starts `{header}`"
+            );
+        }
+    }
+
+    #[test]
     fn words_not_called_skips_calls_comments_strings_and_fields() {
         let text =
             "// a comment with x\nlet a = frar(63);\nprint(\"b\"); m.c = 1;\n/* d\n */ e [1]";
