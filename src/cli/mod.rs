@@ -210,7 +210,7 @@ pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
                     "macro {}({})\n\n  {}\n\n  from {origin}; `magic macros` lists them all",
                     def.name,
                     def.params.join(", "),
-                    def.summary
+                    wrap(&def.summary, 76, "  ")
                 );
                 return Ok(out);
             }
