@@ -2,14 +2,14 @@
 //! used (ω0 to 1e-5 relative, every a_n, b_n to 3e-4) and find every planted
 //! fly-back sample from the arm-angle data alone; and fail cleanly on bad input.
 
+mod common;
+
 use magic::armfit::{armfit_folder, fit_folder, ArmfitError};
 use magic::rig::{simulate, SensorKind, TableKind, TrialRecord, TrialSpec};
 use std::path::PathBuf;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-armfit-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    common::scratch_path("armfit", name)
 }
 
 fn check_recovery(arm_hz: f64, seed: u64) {

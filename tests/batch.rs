@@ -1,22 +1,21 @@
 //! `magic batch` end to end: simulated Watson trials (true scale 3.18 °/s/V),
 //! a broken trial and a missing folder, run through the real binary.
 
+mod common;
+
 use magic::rig::{SensorKind, TableKind, TrialSpec};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const MAGIC: &str = env!("CARGO_BIN_EXE_magic");
+use common::MAGIC;
 
 fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/batch_watson.rhai")
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-batch-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("batch", name)
 }
 
 /// Simulates `count` Watson trials on the yawing table, seeds 1, 2, …, and

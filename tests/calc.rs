@@ -3,18 +3,17 @@
 //! on simulated trials give the same 40 frames; `calc` through the real
 //! binary reports errors by formula column.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn magic() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    common::magic()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-calc-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("calc", name)
 }
 
 /// Runs an example on a trial with `--dump 1-41` and reads the dump back:

@@ -4,20 +4,19 @@
 //! against a Rhai port, against their own translation, and broken on
 //! purpose for the error cases.
 
+mod common;
+
 use magic::classic;
 use magic::script::{Session, SessionOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn magic() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    common::magic()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-classic-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("classic", name)
 }
 
 const N: usize = 40;

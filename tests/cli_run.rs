@@ -1,18 +1,17 @@
 //! `magic run` as a user runs it: the real binary on a trial folder made
 //! here from closed-form motion, and on broken scripts.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn magic() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    common::magic()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("cli", name)
 }
 
 fn write_i2(path: &Path, values: impl Iterator<Item = f64>) {

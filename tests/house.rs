@@ -1,18 +1,17 @@
 //! Issue 10's frictions, as a new user met them, through the real binary:
 //! each test fails on the code before the fix.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 fn magic() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    common::magic()
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-house-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("house", name)
 }
 
 /// `magic run SCRIPT --data DATA --out OUT`, for more arguments to be added.

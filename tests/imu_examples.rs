@@ -6,19 +6,18 @@
 //! - `examples/allan.rhai` on a one-hour static trial: the file's noise
 //!   figures recovered from the Allan deviation.
 
+mod common;
+
 use magic::script::{Session, SessionOptions};
 use rhai::Map;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const MAGIC: &str = env!("CARGO_BIN_EXE_magic");
+use common::MAGIC;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-imuex-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("imuex", name)
 }
 
 fn magic(args: &[&str]) {

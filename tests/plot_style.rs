@@ -2,14 +2,13 @@
 //! `panel`, `grid`) and the quick `plot`'s colours: checked on the pixels
 //! of the PNG written, and every misuse an error naming its command.
 
+mod common;
+
 use magic::script::{Session, SessionOptions};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-plotstyle-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("plotstyle", name)
 }
 
 fn session(out: &Path) -> Session {

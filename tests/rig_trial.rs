@@ -3,6 +3,8 @@
 //! the Schaevitz inclinometer's gain and delay (Eqs. 12 and 13), and the
 //! calibrations recovering physical units.
 
+mod common;
+
 use magic::dsp::butterworth::{butterworth_phase_delay, low_pass};
 use magic::dsp::sine_fit::fit_sine;
 use magic::rig::calibration::{self, Calibration};
@@ -12,9 +14,7 @@ use std::f64::consts::PI;
 use std::path::PathBuf;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-rig-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    common::scratch_path("rig", name)
 }
 
 /// Phase lag of `output` behind `input` at `f_hz`, as a time (s).

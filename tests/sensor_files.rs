@@ -4,6 +4,8 @@
 //! term switched on alone shows with its declared size; bad files get errors
 //! naming the field and the line.
 
+mod common;
+
 use magic::rig::engine::{self, SensorTrialSpec};
 use magic::rig::simulate::run_builtin;
 use magic::rig::{SensorDef, SensorKind, TableKind, Trial, TrialSpec};
@@ -11,9 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-sensorfiles-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    common::scratch_path("sensorfiles", name)
 }
 
 fn magic(args: &[&str]) -> std::process::Output {

@@ -4,6 +4,8 @@
 //! trial equal to `magic simulate`'s, the sine fits against Welch's H1, and
 //! bad inputs refused before anything is written.
 
+mod common;
+
 use magic::memo::sensors as k;
 use magic::rig::{SensorKind, TableKind, TrialSpec};
 use std::collections::BTreeMap;
@@ -11,13 +13,10 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const MAGIC: &str = env!("CARGO_BIN_EXE_magic");
+use common::MAGIC;
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("sweep", name)
 }
 
 fn magic(args: &[&str]) -> Output {
