@@ -5,6 +5,50 @@
 
 use std::path::{Component, Path, PathBuf};
 
+/// Why a script may not read or write a path; each names the command.
+#[derive(Debug, thiserror::Error)]
+pub enum SandboxError {
+    #[error("{command}: cannot read '{}': {source}", path.display())]
+    CannotRead {
+        command: String,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{command}: '{name}' lies outside the data folder '{}'; scripts read only under --data and the macro folders (use --allow-any-path to lift this)", data_dir.display())]
+    OutsideData {
+        command: String,
+        name: String,
+        data_dir: PathBuf,
+    },
+    #[error("{command}: '{name}' lies outside the output folder '{}'; scripts write only under --out (use --allow-any-path to lift this)", out_dir.display())]
+    OutsideOut {
+        command: String,
+        name: String,
+        out_dir: PathBuf,
+    },
+    #[error("{command}: '{name}' names a folder; give a file name")]
+    NamesFolder { command: String, name: String },
+    #[error("{command}: cannot create '{}': {source}", path.display())]
+    CannotCreate {
+        command: String,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{command}: cannot resolve '{}': {source}", path.display())]
+    CannotResolve {
+        command: String,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// The script layer reports errors as text (`args::fail`).
+impl From<SandboxError> for String {
+    fn from(e: SandboxError) -> String {
+        e.to_string()
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct Sandbox {
     pub data_dir: PathBuf,
@@ -38,13 +82,16 @@ impl Sandbox {
     }
 
     /// Resolves a path a script reads.
-    pub fn read_path(&self, command: &str, name: &str) -> Result<PathBuf, String> {
+    pub fn read_path(&self, command: &str, name: &str) -> Result<PathBuf, SandboxError> {
         let path = self.data_dir.join(name);
         if self.allow_any {
             return Ok(path);
         }
-        let real = std::fs::canonicalize(&path)
-            .map_err(|e| format!("{command}: cannot read '{}': {e}", path.display()))?;
+        let real = std::fs::canonicalize(&path).map_err(|source| SandboxError::CannotRead {
+            command: command.into(),
+            path: path.clone(),
+            source,
+        })?;
         for root in &self.read_roots {
             if let Ok(root) = std::fs::canonicalize(root) {
                 if real.starts_with(&root) {
@@ -52,28 +99,29 @@ impl Sandbox {
                 }
             }
         }
-        Err(format!(
-            "{command}: '{name}' lies outside the data folder '{}'; scripts read only under --data and the macro folders (use --allow-any-path to lift this)",
-            self.data_dir.display()
-        ))
+        Err(SandboxError::OutsideData {
+            command: command.into(),
+            name: name.into(),
+            data_dir: self.data_dir.clone(),
+        })
     }
 
     /// Resolves a path a script writes, creating the output folder.
-    pub fn write_path(&self, command: &str, name: &str) -> Result<PathBuf, String> {
+    pub fn write_path(&self, command: &str, name: &str) -> Result<PathBuf, SandboxError> {
         let path = self.out_dir.join(name);
         if self.allow_any {
             return Ok(path);
         }
-        let outside = || {
-            format!(
-                "{command}: '{name}' lies outside the output folder '{}'; scripts write only under --out (use --allow-any-path to lift this)",
-                self.out_dir.display()
-            )
+        let outside = || SandboxError::OutsideOut {
+            command: command.into(),
+            name: name.into(),
+            out_dir: self.out_dir.clone(),
         };
         if name.ends_with('/') || name.ends_with(std::path::MAIN_SEPARATOR) {
-            return Err(format!(
-                "{command}: '{name}' names a folder; give a file name"
-            ));
+            return Err(SandboxError::NamesFolder {
+                command: command.into(),
+                name: name.into(),
+            });
         }
         if Path::new(name).is_absolute()
             || Path::new(name)
@@ -83,16 +131,20 @@ impl Sandbox {
             return Err(outside());
         }
         let parent = path.parent().unwrap_or(&self.out_dir).to_path_buf();
-        std::fs::create_dir_all(&parent)
-            .map_err(|e| format!("{command}: cannot create '{}': {e}", parent.display()))?;
-        let real_parent = std::fs::canonicalize(&parent)
-            .map_err(|e| format!("{command}: cannot resolve '{}': {e}", parent.display()))?;
-        let real_out = std::fs::canonicalize(&self.out_dir).map_err(|e| {
-            format!(
-                "{command}: cannot resolve '{}': {e}",
-                self.out_dir.display()
-            )
+        std::fs::create_dir_all(&parent).map_err(|source| SandboxError::CannotCreate {
+            command: command.into(),
+            path: parent.clone(),
+            source,
         })?;
+        let resolve = |p: &Path| {
+            std::fs::canonicalize(p).map_err(|source| SandboxError::CannotResolve {
+                command: command.into(),
+                path: p.to_path_buf(),
+                source,
+            })
+        };
+        let real_parent = resolve(&parent)?;
+        let real_out = resolve(&self.out_dir)?;
         if !real_parent.starts_with(&real_out) {
             return Err(outside());
         }
