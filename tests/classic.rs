@@ -837,14 +837,18 @@ fn a_huge_or_binary_macro_file_is_refused_naming_it() {
     f.set_len(magic::script::macros::MAX_MACRO_BYTES + 1)
         .unwrap();
     drop(f);
-    let err = magic::script::macros::load(std::slice::from_ref(&macros)).unwrap_err();
+    let err = magic::script::macros::load(std::slice::from_ref(&macros))
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("huge.mac") && err.contains("more than the limit"),
         "{err}"
     );
     std::fs::remove_file(&huge).unwrap();
     std::fs::write(macros.join("bin.mac"), b"macro b\n\xff\xfe\nend b\n").unwrap();
-    let err = magic::script::macros::load(std::slice::from_ref(&macros)).unwrap_err();
+    let err = magic::script::macros::load(std::slice::from_ref(&macros))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("bin.mac") && err.contains("line 2"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

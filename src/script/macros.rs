@@ -25,6 +25,45 @@ pub static BUILTIN: &[(&str, &str)] = &[
     ("accs", include_str!("../../macros/accs.rhai")),
 ];
 
+/// Why the macros could not be loaded; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum MacroError {
+    #[error("{origin}: the first line must be `// macro {name}` followed by the parameter names, found `{header}`")]
+    BadHeader {
+        origin: String,
+        name: String,
+        header: String,
+    },
+    #[error("{origin}: parameter `{param}` is not a valid name")]
+    BadParameter { origin: String, param: String },
+    #[error("cannot read macro folder '{}': {source}", dir.display())]
+    Folder {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
+    /// A file that could not be read (too large, not UTF-8, not a file).
+    #[error("macro file: {0}")]
+    File(String),
+    /// A `.mac` file's syntax or translation error, rendered with its place.
+    #[error("{0}")]
+    Classic(String),
+    #[error("{origin}: a macro cannot be named `{name}`: macro `{user}` uses `{name}` as a variable ({user_origin}:{line}); rename the macro")]
+    NameIsAVariable {
+        origin: String,
+        name: String,
+        user: String,
+        user_origin: String,
+        line: usize,
+    },
+}
+
+/// Callers report load errors as text.
+impl From<MacroError> for String {
+    fn from(e: MacroError) -> String {
+        e.to_string()
+    }
+}
+
 /// One macro: where it came from, its parameters and its text.
 #[derive(Debug, Clone)]
 pub struct MacroDef {
@@ -38,7 +77,12 @@ pub struct MacroDef {
 }
 
 /// Parses a macro file's header.
-pub fn parse(name: &str, origin: String, text: String, builtin: bool) -> Result<MacroDef, String> {
+pub fn parse(
+    name: &str,
+    origin: String,
+    text: String,
+    builtin: bool,
+) -> Result<MacroDef, MacroError> {
     let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
     let header = lines.next().unwrap_or("");
     let words: Vec<&str> = header
@@ -46,16 +90,21 @@ pub fn parse(name: &str, origin: String, text: String, builtin: bool) -> Result<
         .map(|rest| rest.split_whitespace().collect())
         .unwrap_or_default();
     if words.first() != Some(&"macro") || words.get(1) != Some(&name) {
-        return Err(format!(
-            "{origin}: the first line must be `// macro {name}` followed by the parameter names, found `{header}`"
-        ));
+        return Err(MacroError::BadHeader {
+            origin,
+            name: name.to_string(),
+            header: header.to_string(),
+        });
     }
     let params: Vec<String> = words[2..].iter().map(|w| w.to_string()).collect();
     for p in &params {
         if !p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
             || p.starts_with(|c: char| c.is_ascii_digit())
         {
-            return Err(format!("{origin}: parameter `{p}` is not a valid name"));
+            return Err(MacroError::BadParameter {
+                origin,
+                param: p.clone(),
+            });
         }
     }
     let summary = lines
@@ -85,7 +134,7 @@ pub fn shadowed_builtins(defs: &[MacroDef]) -> Vec<(String, String)> {
 
 /// Every macro visible to a session: user folders first (in the order given,
 /// then those of `MAGIC_MACROS`), then the built-ins; the first of a name wins.
-pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
+pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, MacroError> {
     let mut found: Vec<MacroDef> = Vec::new();
     // Classic files: label, text, parsed file, (macro index, index in found).
     type Pending = (
@@ -96,8 +145,10 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
     );
     let mut classic: Vec<Pending> = Vec::new();
     for dir in user_dirs {
-        let entries = std::fs::read_dir(dir)
-            .map_err(|e| format!("cannot read macro folder '{}': {e}", dir.display()))?;
+        let entries = std::fs::read_dir(dir).map_err(|source| MacroError::Folder {
+            dir: dir.clone(),
+            source,
+        })?;
         let mut paths: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| {
@@ -109,10 +160,10 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
             if crate::classic::is_classic_path(&path) {
                 // MAGIC line syntax: any number of macros a file, translated
                 // below, once every macro's name is known.
-                let text = read_macro_text(&path).map_err(|e| format!("macro file: {e}"))?;
+                let text = read_macro_text(&path).map_err(MacroError::File)?;
                 let label = path.display().to_string();
                 let Some(file) = crate::classic::parse_macro_file(&label, &text)
-                    .map_err(|e| strip_error(e.rendered))?
+                    .map_err(|e| MacroError::Classic(strip_error(e.rendered)))?
                 else {
                     continue;
                 };
@@ -138,7 +189,7 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
             if found.iter().any(|m| m.name == name) {
                 continue;
             }
-            let text = read_macro_text(&path).map_err(|e| format!("macro file: {e}"))?;
+            let text = read_macro_text(&path).map_err(MacroError::File)?;
             found.push(parse(&name, path.display().to_string(), text, false)?);
         }
     }
@@ -158,7 +209,7 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, String> {
         for (i, at) in wanted {
             found[at].text =
                 crate::classic::macro_runtime_text(&file.macros[i], &label, &text, &known)
-                    .map_err(|e| strip_error(e.rendered))?;
+                    .map_err(|e| MacroError::Classic(strip_error(e.rendered)))?;
         }
     }
     check_names_are_not_variables(&found)?;
@@ -188,15 +239,18 @@ fn strip_error(rendered: String) -> String {
 /// A macro's name becomes call syntax in every script, so a macro named like
 /// a variable another macro uses (`a`, `thetafr`) would break that macro with
 /// a baffling syntax error. Refuse it at load time, naming both places.
-fn check_names_are_not_variables(defs: &[MacroDef]) -> Result<(), String> {
+fn check_names_are_not_variables(defs: &[MacroDef]) -> Result<(), MacroError> {
     for other in defs {
         let words = super::scan::words_not_called(&other.text);
         for def in defs {
             if let Some(line) = words.get(def.name.as_str()) {
-                return Err(format!(
-                    "{}: a macro cannot be named `{}`: macro `{}` uses `{}` as a variable ({}:{line}); rename the macro",
-                    def.origin, def.name, other.name, def.name, other.origin
-                ));
+                return Err(MacroError::NameIsAVariable {
+                    origin: def.origin.clone(),
+                    name: def.name.clone(),
+                    user: other.name.clone(),
+                    user_origin: other.origin.clone(),
+                    line: *line,
+                });
             }
         }
     }
@@ -272,6 +326,11 @@ mod tests {
         )
         .unwrap();
         let err = load(std::slice::from_ref(&dir)).unwrap_err();
+        assert!(
+            matches!(&err, MacroError::NameIsAVariable { user, .. } if user == "fseries"),
+            "{err:?}"
+        );
+        let err = err.to_string();
         assert!(err.contains("a macro cannot be named `thetafr`"), "{err}");
         assert!(
             err.contains("macro `fseries` uses `thetafr` as a variable (macros/fseries.rhai:"),
