@@ -2,8 +2,12 @@
 //! used, the true constants, the seed and the planted fly-back samples) and
 //! `truth.csv` (the exact motion at each sample instant).
 
+use super::arm::ArmSpeedLaw;
 use super::calibration::Calibration;
+use super::constants::ARM_RADIUS_M;
+use super::incidental::IncidentalMotion;
 use super::spec::{TableKind, TrialSpec};
+use super::table::TableMotion;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -254,4 +258,50 @@ pub fn truth_csv_with(rows: &[TruthRow], frd: &[[f64; 6]]) -> String {
         text.push('\n');
     }
     text
+}
+
+impl ArmRecord {
+    /// The arm as simulated: its speed law, where it started, and the first
+    /// sample's angle.
+    pub fn new(arm: &ArmSpeedLaw, theta_start_rad: f64, theta_first_sample_deg: f64) -> Self {
+        ArmRecord {
+            radius_m: ARM_RADIUS_M,
+            omega0_rad_s: arm.omega0_rad_s,
+            theta_start_deg: theta_start_rad.to_degrees(),
+            theta_first_sample_deg,
+            a: arm.a.to_vec(),
+            b: arm.b.to_vec(),
+        }
+    }
+}
+
+impl From<&TableMotion> for TableRecord {
+    fn from(table: &TableMotion) -> Self {
+        TableRecord {
+            amplitude_deg: table.amplitude_deg,
+            frequency_hz: table.frequency_hz,
+            phase_deg: table.phase_deg,
+            harmonic2_ratio: table.harmonic2_ratio,
+            harmonic2_phase_deg: table.harmonic2_phase_deg,
+        }
+    }
+}
+
+impl From<&IncidentalMotion> for IncidentalRecord {
+    fn from(incidental: &IncidentalMotion) -> Self {
+        IncidentalRecord {
+            yaw_mean_rad: incidental.yaw.mean_rad,
+            yaw_amp_rad: incidental.yaw.amp_rad,
+            yaw_phase_deg: incidental.yaw.phase_deg,
+            roll_mean_rad: incidental.roll.mean_rad,
+            roll_amp_rad: incidental.roll.amp_rad,
+            roll_phase_deg: incidental.roll.phase_deg,
+            pitch_mean_rad: incidental.pitch.mean_rad,
+            pitch_amp_rad: incidental.pitch.amp_rad,
+            pitch_phase_deg: incidental.pitch.phase_deg,
+            rx_m: incidental.rx_m,
+            rz_m: incidental.rz_m,
+            fore_m: incidental.fore_m,
+        }
+    }
 }
