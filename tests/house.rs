@@ -236,47 +236,33 @@ fn set_strips_the_shell_users_quotes() {
 #[test]
 fn simulate_warns_of_an_arm_speed_the_rig_never_ran() {
     let dir = temp("armhz");
-    let out = magic()
-        .args([
-            "simulate",
-            "--sensor",
-            "watson",
-            "--table",
-            "horiz",
-            "--arm-hz",
-            "0.5",
-            "--table-hz",
-            "0.17",
-            "--points",
-            "64",
-            "--out",
-        ])
-        .arg(dir.join("t"))
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&out);
+    // The same simulation twice: the second finds the trial already there.
+    let simulate = || {
+        magic()
+            .args([
+                "simulate",
+                "--sensor",
+                "watson",
+                "--table",
+                "horiz",
+                "--arm-hz",
+                "0.5",
+                "--table-hz",
+                "0.17",
+                "--points",
+                "64",
+                "--out",
+            ])
+            .arg(dir.join("t"))
+            .output()
+            .unwrap()
+    };
+    let (_, stderr) = text(&simulate());
     assert!(
         stderr.contains("warning: --arm-hz 0.5") && stderr.contains("armfit"),
         "{stderr}"
     );
-    let again = magic()
-        .args([
-            "simulate",
-            "--sensor",
-            "watson",
-            "--table",
-            "horiz",
-            "--arm-hz",
-            "0.5",
-            "--table-hz",
-            "0.17",
-            "--points",
-            "64",
-            "--out",
-        ])
-        .arg(dir.join("t"))
-        .output()
-        .unwrap();
+    let again = simulate();
     assert!(text(&again).1.contains("--overwrite"));
 }
 
