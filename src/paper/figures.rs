@@ -652,6 +652,7 @@ pub fn build_figure(
         // Figure 5: spectrum of the table-angle channel.
         5 => {
             let s = spectrum_of(t, 2)?;
+            let peaks = named_peaks(&s, t);
             let (f, p) = psd_series(&s, 1.0);
             let mut spec = FigureSpec {
                 number,
@@ -663,12 +664,12 @@ pub fn build_figure(
                     .with_series(Series::line("table angle φ (frame 2)", f, p))
                     .caption(format!(
                         "Power spectrum of the table-angle channel, frame 2, over the whole record (one-sided; Welch average of three half-overlapping 1024-sample Hann segments). Peaks found within three decades of the largest: {}; the table drive was set to {:.4} Hz. {}",
-                        peaks_note(&named_peaks(&s, t)),
+                        peaks_note(&peaks),
                         t.def.table_hz,
                         conditions(t)
                     )),
             };
-            label_peaks(&mut spec.figure, &named_peaks(&s, t), |_| 1.0);
+            label_peaks(&mut spec.figure, &peaks, |_| 1.0);
             spec
         }
         7 => compare(
@@ -698,6 +699,7 @@ pub fn build_figure(
         // Figure 10: spectrum of lateral acceleration.
         10 => {
             let sm = spectrum_of(t, 54)?;
+            let peaks = named_peaks(&sm, t);
             let sc = spectrum_of(t, 26)?;
             let (fm, pm) = psd_series(&sm, 1.0);
             let (fc, pc) = psd_series(&sc, 1.0);
@@ -715,11 +717,11 @@ pub fn build_figure(
                         "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of lateral acceleration, gyro package on the yawing table, measured (solid, frame 54, drawn over) and calculated (dashed, frame 26). Peaks found on the measured spectrum within three decades of the largest, named by the arm frequency ω = {:.4} Hz (armfit) and the table frequency ν = {:.4} Hz (spectrum of frame 2): {}. The memo: \"almost entirely the sum and difference frequencies, plus contributions from the primary frequencies due to the lesser terms\". {}",
                         arm_hz_measured(t),
                         table_hz_measured(t),
-                        peaks_note(&named_peaks(&sm, t)),
+                        peaks_note(&peaks),
                         conditions(t)
                     )),
             };
-            label_peaks(&mut spec.figure, &named_peaks(&sm, t), |_| 1.0);
+            label_peaks(&mut spec.figure, &peaks, |_| 1.0);
             spec
         }
         11 => compare(
@@ -844,7 +846,10 @@ pub fn build_figure(
             spec
         }
         20 => {
-            let sr = spectrum_of(t, 51)?
+            // Peaks are found on the rate spectrum as measured (unmagnified).
+            let rate = spectrum_of(t, 51)?;
+            let rate_peaks = named_peaks(&rate, t);
+            let sr = rate
                 .scaled_below(0.132, 1000.0)
                 .map_err(|e| format!("paper: Figure 20: {e}"))?;
             let sa = spectrum_of(t, 27)?;
@@ -874,18 +879,14 @@ pub fn build_figure(
                     .caption(format!(
                         "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo, the boundary a grey dashed vertical line, so that any response at the arm frequency ω = {:.4} Hz would show) and of the fore-aft acceleration (dashed, right scale). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. Compare the rate's level near ω (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
                         arm_hz_measured(t),
-                        peaks_note(&named_peaks(&spectrum_of(t, 51)?, t)),
+                        peaks_note(&rate_peaks),
                         peaks_note(&named_peaks(&sa, t)),
                         conditions(t)
                     )),
             };
             // Named where drawn: the rate is magnified below the boundary.
             let magnified = |f: f64| if f < 0.132 { 1000.0 } else { 1.0 };
-            label_peaks(
-                &mut spec.figure,
-                &named_peaks(&spectrum_of(t, 51)?, t),
-                magnified,
-            );
+            label_peaks(&mut spec.figure, &rate_peaks, magnified);
             spec
         }
         22 | 23 => inclinometer(number, t, "Humphrey inclinometer", None),
