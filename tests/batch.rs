@@ -35,24 +35,6 @@ fn watson_trials(root: &Path, count: u64) -> Vec<PathBuf> {
         .collect()
 }
 
-/// Every file's bytes under `dir`, by relative path.
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut files = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                let rel = path.strip_prefix(dir).unwrap().to_path_buf();
-                files.insert(rel, std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    files
-}
-
 fn read_summary(path: &Path) -> Vec<BTreeMap<String, String>> {
     let mut reader = csv::Reader::from_path(path).unwrap();
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
@@ -96,7 +78,7 @@ fn good_trials_are_measured_and_bad_ones_reported_and_skipped() {
     std::fs::write(broken.join("phi.mg2"), b"").unwrap();
     trials.push(broken);
     trials.push(root.join("data/missing"));
-    let before = snapshot(&root.join("data"));
+    let before = common::snapshot(&root.join("data"));
 
     let out = root.join("out");
     let mut args = vec![
@@ -152,7 +134,7 @@ fn good_trials_are_measured_and_bad_ones_reported_and_skipped() {
         assert_eq!(row["scale_deg_s_per_v"], "");
     }
     assert_eq!(
-        snapshot(&root.join("data")),
+        common::snapshot(&root.join("data")),
         before,
         "the batch changed a data folder"
     );
@@ -219,7 +201,7 @@ fn shards_split_the_folders_and_one_or_two_jobs_agree() {
 fn refuses_an_output_folder_inside_a_trial_and_clashing_names() {
     let root = temp("refuse");
     let trials = watson_trials(&root.join("a"), 1);
-    let before = snapshot(&trials[0]);
+    let before = common::snapshot(&trials[0]);
     let inside = trials[0].join("out");
     let r = batch(&[
         "--script",
@@ -274,7 +256,7 @@ fn refuses_an_output_folder_inside_a_trial_and_clashing_names() {
     assert!(!root.join("out2/summary.csv").exists());
     // The inside-the-trial check came before anything was made there.
     assert!(!inside.exists());
-    assert_eq!(snapshot(&trials[0]), before);
+    assert_eq!(common::snapshot(&trials[0]), before);
     let _ = std::fs::remove_dir_all(&root);
 }
 

@@ -71,24 +71,6 @@ fn eqs_12_13(natural_hz: f64, zeta: f64, f_hz: f64) -> (f64, f64) {
     (gain, angle / w)
 }
 
-/// Every file's bytes under `dir`, by relative path.
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut files = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                let rel = path.strip_prefix(dir).unwrap().to_path_buf();
-                files.insert(rel, std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    files
-}
-
 #[test]
 fn schaevitz_points_follow_eqs_12_and_13_and_the_memos_table_1() {
     let root = temp("schinc");
@@ -196,7 +178,10 @@ fn humphrey_gain_rises_toward_its_resonance_and_its_trials_equal_simulate() {
     spec.points = 1024;
     let single = root.join("single");
     magic::rig::simulate(&spec, &single, false).unwrap();
-    assert_eq!(snapshot(&single), snapshot(&out.join("f0.500")));
+    assert_eq!(
+        common::snapshot(&single),
+        common::snapshot(&out.join("f0.500"))
+    );
     let _ = std::fs::remove_dir_all(&root);
 }
 
@@ -285,13 +270,13 @@ fn bad_inputs_are_refused_before_anything_is_written() {
     let mut spec = TrialSpec::new(SensorKind::Schinc, TableKind::Vert, 0.12, 0.2);
     spec.points = 64;
     magic::rig::simulate(&spec, &trial, false).unwrap();
-    let before = snapshot(&trial);
+    let before = common::snapshot(&trial);
     refused(
         &trial,
         &["--sensor", "schinc", "--table-hz", "0.2", "--points", "256"],
         &["is a trial folder", "inc.mg2"],
     );
-    assert_eq!(snapshot(&trial), before);
+    assert_eq!(common::snapshot(&trial), before);
     let inside = trial.join("sweep");
     refused(
         &inside,
@@ -306,9 +291,9 @@ fn bad_inputs_are_refused_before_anything_is_written() {
     let mut first = vec!["sweep", "--out", sweep.to_str().unwrap()];
     first.extend_from_slice(&args);
     assert!(magic(&first).status.success());
-    let before = snapshot(&sweep);
+    let before = common::snapshot(&sweep);
     refused(&sweep, &args, &["already holds a trial", "--overwrite"]);
-    assert_eq!(snapshot(&sweep), before);
+    assert_eq!(common::snapshot(&sweep), before);
     first.push("--overwrite");
     let again = magic(&first);
     assert!(again.status.success(), "{}", text(&again.stderr));

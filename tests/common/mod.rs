@@ -3,7 +3,8 @@
 //! binary under test.
 #![allow(dead_code)] // each binary uses some of them
 
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The `magic` binary cargo built for these tests.
@@ -26,4 +27,22 @@ pub fn scratch_dir(suite: &str, name: &str) -> PathBuf {
     let dir = scratch_path(suite, name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Every file's bytes under `dir`, by relative path.
+pub fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let rel = path.strip_prefix(dir).unwrap().to_path_buf();
+                files.insert(rel, std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    files
 }
