@@ -6,7 +6,6 @@
 //! exact kinematics. For the memo's sensors the shipped files give the same
 //! bytes as the built-in models (`simulate::run_builtin`).
 
-use super::calibration;
 use super::channel::{body_to_frd, CaseInputs, ChannelDef, Lag, Recording, RunningChannel};
 use super::constants::{
     ARM_ENCODER_LIMIT, ARM_RADIUS_M, FILTER_CORNER_HZ, FILTER_ORDER, GRAVITY_M_S2, SAMPLE_HZ,
@@ -464,24 +463,10 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
     // White noise at the A/D, then quantisation through each calibration.
     let mut noise_rng = rng(spec.seed, STREAM_NOISE);
     let mut recorder = Recorder::default();
-    recorder.record(
-        "roti.mg2",
-        "arm angle θ (unfiltered)",
-        "deg",
-        false,
-        calibration::ARM_ANGLE,
+    recorder.encoders(
         &arm_angle_deg,
-        0.0,
-        &mut noise_rng,
-    );
-    recorder.record(
-        "phi.mg2",
-        "table angle φ",
-        "deg",
-        true,
-        def.phi_calibration[col],
         &sampled[0],
-        0.0,
+        def.phi_calibration[col],
         &mut noise_rng,
     );
     for (ch, values) in rig_channels.iter().zip(&sampled[1..]) {

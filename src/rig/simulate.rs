@@ -170,25 +170,10 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
     // White noise at the A/D, then quantisation through each macro's inverse calibration.
     let mut noise_rng = rng(spec.seed, STREAM_NOISE);
     let mut recorder = Recorder::default();
-    // Encoders: ±0.5 count quantisation only.
-    recorder.record(
-        "roti.mg2",
-        "arm angle θ (unfiltered)",
-        "deg",
-        false,
-        calibration::ARM_ANGLE,
+    recorder.encoders(
         &arm_angle_deg,
-        0.0,
-        &mut noise_rng,
-    );
-    recorder.record(
-        "phi.mg2",
-        "table angle φ",
-        "deg",
-        true,
-        table_calibration,
         &sampled[0],
-        0.0,
+        table_calibration,
         &mut noise_rng,
     );
     for (channel, values) in channels.iter().zip(&sampled[1..]) {
@@ -250,6 +235,38 @@ pub(super) struct Recorder {
 }
 
 impl Recorder {
+    /// The rig's two encoder channels, first, as every trial holds them:
+    /// the arm angle unfiltered (±0.5 count quantisation only), the table
+    /// angle through the data system, with `phi_cal`.
+    pub(super) fn encoders(
+        &mut self,
+        arm_angle_deg: &[f64],
+        phi_deg: &[f64],
+        phi_cal: Calibration,
+        rng: &mut ChaCha8Rng,
+    ) {
+        self.record(
+            "roti.mg2",
+            "arm angle θ (unfiltered)",
+            "deg",
+            false,
+            calibration::ARM_ANGLE,
+            arm_angle_deg,
+            0.0,
+            rng,
+        );
+        self.record(
+            "phi.mg2",
+            "table angle φ",
+            "deg",
+            true,
+            phi_cal,
+            phi_deg,
+            0.0,
+            rng,
+        );
+    }
+
     #[allow(clippy::too_many_arguments)]
     pub(super) fn record(
         &mut self,
