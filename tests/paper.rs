@@ -383,6 +383,12 @@ fn report_html_renders_in_a_headless_browser() {
             .map(|c| c.to_string())
     });
     let Some(browser) = browser else {
+        // CI installs Chromium and sets this, so a lost browser fails there.
+        assert!(
+            std::env::var_os("MAGIC_REQUIRE_BROWSER").is_none(),
+            "MAGIC_REQUIRE_BROWSER is set but no Chromium was found ({})",
+            candidates.join(", ")
+        );
         eprintln!(
             "SKIPPED report_html_renders_in_a_headless_browser: no Chromium found ({}; or set MAGIC_CHROMIUM)",
             candidates.join(", ")
@@ -399,11 +405,20 @@ fn report_html_renders_in_a_headless_browser() {
     })
     .expect("paper generation succeeds");
     let url = format!("file://{}", report.report_html.display());
+    // A fresh profile, and no background networking: the machine's network
+    // is closed and Chromium would otherwise retry its services at start.
+    let profile_arg = format!("--user-data-dir={}", dir.join("profile").display());
     let dom = std::process::Command::new(&browser)
         .args([
             "--headless",
             "--no-sandbox",
             "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            &profile_arg,
             "--dump-dom",
             &url,
         ])
@@ -420,22 +435,85 @@ fn report_html_renders_in_a_headless_browser() {
         "one image per figure"
     );
     assert!(dom.matches("<table>").count() >= 3, "the report's tables");
-    let shot = dir.join("shot.png");
-    let status = std::process::Command::new(&browser)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--window-size=1100,2400",
-            &format!("--screenshot={}", shot.display()),
-            &url,
-        ])
-        .status()
-        .expect("the browser runs");
-    assert!(status.success());
-    let img = image::open(&shot).expect("a screenshot").to_rgb8();
-    // Not blank: the title's and the first figure's dark pixels are there.
-    let dark = img.pixels().filter(|p| p.0.iter().all(|c| *c < 80)).count();
-    assert!(dark > 2000, "screenshot nearly blank ({dark} dark pixels)");
+    let screenshot = |page: &std::path::Path, name: &str| {
+        let shot = dir.join(name);
+        let status = std::process::Command::new(&browser)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                &profile_arg,
+                "--window-size=1100,2400",
+                &format!("--screenshot={}", shot.display()),
+                &format!("file://{}", page.display()),
+            ])
+            .status()
+            .expect("the browser runs");
+        assert!(status.success(), "the browser failed on {}", page.display());
+        image::open(&shot).expect("a screenshot").to_rgb8()
+    };
+    // The longest run of pixels in one row that satisfy `ink`, over rows y0..y1.
+    let longest_run = |img: &image::RgbImage, y0: u32, y1: u32, ink: &dyn Fn(&[u8; 3]) -> bool| {
+        (y0..y1.min(img.height()))
+            .map(|y| {
+                let (mut best, mut run) = (0u32, 0u32);
+                for x in 0..img.width() {
+                    run = if ink(&img.get_pixel(x, y).0) {
+                        run + 1
+                    } else {
+                        0
+                    };
+                    best = best.max(run);
+                }
+                best
+            })
+            .collect::<Vec<_>>()
+    };
+    let dark = |p: &[u8; 3]| p.iter().all(|c| *c < 80);
+
+    // The page as written: the title heading on top, then the first figure,
+    // whose plot frame is a dark line across most of the image's width.
+    let page = screenshot(&report.report_html, "shot.png");
+    let title_ink = (0..90)
+        .flat_map(|y| (0..page.width()).map(move |x| (x, y)))
+        .filter(|&(x, y)| dark(&page.get_pixel(x, y).0))
+        .count();
+    assert!(
+        title_ink > 1500,
+        "no title in the top band ({title_ink} dark pixels)"
+    );
+    let frame_rows = longest_run(&page, 300, 2400, &dark)
+        .into_iter()
+        .filter(|run| *run > 600)
+        .count();
+    assert!(
+        frame_rows >= 2,
+        "no figure drawn: no plot frame in the screenshot"
+    );
+
+    // The same page with its figures and paragraphs hidden, so the tables
+    // come into the first screen: their cell borders (#999) draw rows of grey.
+    let html = std::fs::read_to_string(&report.report_html).expect("report.html");
+    let tables_only = dir.join("tables_only.html");
+    std::fs::write(
+        &tables_only,
+        html.replacen("</style>", "img,p{display:none}</style>", 1),
+    )
+    .expect("write the tables-only page");
+    let tables = screenshot(&tables_only, "tables.png");
+    let grey = |p: &[u8; 3]| p.iter().all(|c| (130..=175).contains(c));
+    let rules = longest_run(&tables, 0, 2400, &grey)
+        .into_iter()
+        .filter(|run| *run > 300)
+        .count();
+    assert!(
+        rules >= 6,
+        "no table drawn: {rules} long grey rules (cell borders)"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
