@@ -57,7 +57,7 @@ fn main() {
                 out_dir: out,
                 jobs,
                 shard: None,
-                vars: vec![format!("png={png}")],
+                vars: vec![("png".into(), magic::script::ScriptValue::Bool(png))],
                 session: SessionOptions::default(),
             };
             let started = Instant::now();

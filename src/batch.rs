@@ -11,8 +11,7 @@
 //! - `Shard { index, count }` takes every `count`-th folder of the sorted
 //!   list, so a cluster's job array needs no code of ours in between.
 
-use crate::script::{parse_assignment, Session, SessionOptions};
-use rhai::Dynamic;
+use crate::script::{ScriptValue, Session, SessionOptions};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -58,8 +57,8 @@ pub struct BatchOptions {
     /// Worker threads; 0 means one per core.
     pub jobs: usize,
     pub shard: Option<Shard>,
-    /// `NAME=VALUE` variables set before the script, in every trial.
-    pub vars: Vec<String>,
+    /// Variables set before the script, in every trial (`--set`).
+    pub vars: Vec<(String, ScriptValue)>,
     /// Macro folders, path policy and limits; its data and output folders
     /// are replaced per trial.
     pub session: SessionOptions,
@@ -127,9 +126,6 @@ fn preflight(
                 summary_path.display()
             ));
         }
-    }
-    for assignment in &options.vars {
-        let _checked = parse_assignment(assignment)?;
     }
     let mut session = Session::new(options.session.clone()).map_err(|e| e.to_string())?;
     // `.mac` scripts are MAGIC's line syntax (crate::classic).
@@ -303,7 +299,6 @@ pub fn run(
 /// One worker's engine, compiled script and `--set` variables.
 struct Worker {
     state: Result<(Session, rhai::AST), String>,
-    vars: Vec<(String, Dynamic)>,
 }
 
 impl Worker {
@@ -315,14 +310,7 @@ impl Worker {
                     .map_err(|e| e.to_string())?;
                 Ok((session, ast))
             });
-        // `preflight` parsed each of these already; parsing is deterministic.
-        let vars = options
-            .vars
-            .iter()
-            .filter_map(|a| parse_assignment(a).ok())
-            .map(|(name, value)| (name.to_string(), value))
-            .collect();
-        Worker { state, vars }
+        Worker { state }
     }
 
     fn run_trial(&mut self, options: &BatchOptions, name: &str, dir: &Path) -> TrialOutcome {
@@ -333,7 +321,7 @@ impl Worker {
             Ok((session, ast)) => {
                 // A panic is a bug in magic, but one trial's bug must not
                 // end the batch: record it and rebuild this worker's engine.
-                let vars = &self.vars;
+                let vars = &options.vars;
                 std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                     run_in(session, ast, vars, &options.out_dir.join(name), name, dir)
                 }))
@@ -369,7 +357,7 @@ impl Worker {
 fn run_in(
     session: &mut Session,
     ast: &rhai::AST,
-    vars: &[(String, Dynamic)],
+    vars: &[(String, ScriptValue)],
     out_dir: &Path,
     name: &str,
     dir: &Path,
@@ -387,7 +375,7 @@ fn run_in(
     }
     session.retarget(dir.to_path_buf(), out_dir.to_path_buf());
     for (var, value) in vars {
-        session.set_var(var, value.clone());
+        session.set_var(var, value.to_dynamic());
     }
     // `trial` (the folder's name and trial.toml) was set by `retarget`;
     // prints say which trial they come from (workers run side by side).
@@ -398,7 +386,7 @@ fn run_in(
 
 /// The entries of a returned map that fit in one CSV cell: numbers,
 /// booleans and strings. Anything else (arrays, maps, unit) is left out.
-fn scalar_results(value: &Dynamic) -> Vec<(String, String)> {
+fn scalar_results(value: &rhai::Dynamic) -> Vec<(String, String)> {
     let Some(map) = value.read_lock::<rhai::Map>() else {
         return Vec::new();
     };

@@ -47,7 +47,7 @@ pub fn batch(args: BatchArgs) -> Result<(), String> {
         out_dir: args.out.clone(),
         jobs: args.jobs,
         shard: args.shard,
-        vars: args.set,
+        vars: super::set::parse_all(&args.set).map_err(|e| format!("error: {e}"))?,
         session: SessionOptions {
             macro_dirs: args.macro_dirs,
             allow_any_path: args.limits.allow_any_path,

@@ -166,10 +166,10 @@ fn run_one(
         allow_any_path: args.limits.allow_any_path,
         limits: args.limits.limits()?,
     };
+    let vars = super::set::parse_all(&args.set).map_err(|e| format!("error: {e}"))?;
     let mut session = Session::new(options).map_err(|e| e.to_string())?;
-    for assignment in &args.set {
-        let (name, value) = crate::script::parse_assignment(assignment)?;
-        session.set_var(name, value);
+    for (name, value) in &vars {
+        session.set_var(name, value.to_dynamic());
     }
     let ast =
         classic::compile_file(&mut session, script, None::<Syntax>).map_err(|e| e.to_string())?;

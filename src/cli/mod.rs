@@ -6,6 +6,7 @@ mod classic;
 mod paper;
 mod repl;
 mod run;
+mod set;
 mod sweep;
 mod trial;
 

@@ -103,11 +103,11 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     };
     check_folders(&args.data, &args.out, args.limits.allow_any_path)?;
     let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
+    let vars = super::set::parse_all(&args.set).map_err(|e| format!("error: {e}"))?;
     let mut session = Session::new(options).map_err(|e| e.to_string())?;
     super::note_shadowed_macros(session.macros());
-    for assignment in &args.set {
-        let (name, value) = crate::script::parse_assignment(assignment)?;
-        session.set_var(name, value);
+    for (name, value) in &vars {
+        session.set_var(name, value.to_dynamic());
     }
     let ast = crate::classic::compile_file(&mut session, &args.script, args.syntax)
         .map_err(|e| e.to_string())?;

@@ -1,0 +1,454 @@
+//! One interpreter session: the engine with every command registered, the
+//! shared scope, the workspace, and the limits a run is held to.
+//!
+//! Rules kept here: one `Engine` per session, built once; every script and
+//! macro runs in the session's one `Scope` (MAGIC's globals); the memo's
+//! constants are pushed as constants and never replaced; `print`, `debug`,
+//! time and operations are metered on every run.
+
+use super::macro_call::{macro_arity, refuse_dotted_macro, register_macro_call};
+use super::{catalog, macros, trial, MacroDef, Sandbox, ScriptError};
+use super::{Limits, SessionOptions, CONSTANTS, G, MAX_CALL_DEPTH};
+use crate::frames::Workspace;
+use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope, AST};
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+/// State the registered commands share with the session.
+pub struct Shared {
+    pub(crate) ws: RefCell<Workspace>,
+    pub(crate) sandbox: RefCell<Sandbox>,
+    pub(super) macros: RefCell<HashMap<String, Rc<AST>>>,
+    pub(super) macro_depth: Cell<usize>,
+    /// Rhai call levels of the macro calls now running, outermost first
+    /// summed: each macro runs its own evaluation, whose levels start again
+    /// at 0, so this carries the depth of the callers into it.
+    pub(super) outer_call_levels: Cell<usize>,
+    pub(super) run_started: Cell<Instant>,
+    /// `--timeout` and `--max-memory`, for the budget of native commands.
+    pub(super) timeout: Duration,
+    pub(super) max_memory: u64,
+    /// Bytes `print` and `debug` wrote in this run.
+    pub(super) printed: Cell<u64>,
+    /// The `trial` map of the data folder (name and trial.toml).
+    pub(crate) trial: RefCell<rhai::Map>,
+    /// Put before every `print` line (a batch sets `[trial] `, so the
+    /// lines of parallel trials can be told apart).
+    pub(super) print_prefix: RefCell<String>,
+}
+
+/// Most bytes `print` and `debug` may write in one run: past this a
+/// runaway loop of prints is stopped, as an endless loop is.
+pub const MAX_PRINT_BYTES: u64 = 64 << 20;
+
+impl Shared {
+    /// What a native command may still spend in this run.
+    pub(crate) fn budget(&self) -> crate::budget::Budget {
+        crate::budget::Budget::new(self.run_started.get(), self.timeout, self.max_memory)
+    }
+}
+
+/// One interpreter session: an engine, the shared scope, the workspace.
+pub struct Session {
+    engine: Engine,
+    scope: Scope<'static>,
+    shared: Rc<Shared>,
+    macro_defs: Vec<MacroDef>,
+    /// Source text by file label, for error excerpts.
+    sources: HashMap<String, String>,
+}
+
+impl Session {
+    /// Builds the engine, registers the commands, loads and compiles macros.
+    pub fn new(options: SessionOptions) -> Result<Session, ScriptError> {
+        if options.limits.max_call_levels > MAX_CALL_DEPTH {
+            return Err(ScriptError::plain(format!(
+                "the call-depth limit (--max-call-depth) is {}, more than the {MAX_CALL_DEPTH} the native stack safely allows",
+                options.limits.max_call_levels
+            )));
+        }
+        let mut macro_dirs = options.macro_dirs.clone();
+        macro_dirs.extend(macros::env_dirs());
+        let macro_defs = macros::load(&macro_dirs).map_err(ScriptError::plain)?;
+
+        let mut ws = Workspace::new();
+        ws.set_max_values(options.limits.max_frame_values);
+        let shared = Rc::new(Shared {
+            ws: RefCell::new(ws),
+            sandbox: RefCell::new(Sandbox::new(
+                options.data_dir.clone(),
+                options.out_dir.clone(),
+                &macro_dirs,
+                options.allow_any_path,
+            )),
+            macros: RefCell::new(HashMap::new()),
+            macro_depth: Cell::new(0),
+            outer_call_levels: Cell::new(0),
+            run_started: Cell::new(Instant::now()),
+            timeout: options.limits.timeout,
+            max_memory: options.limits.max_memory,
+            printed: Cell::new(0),
+            trial: RefCell::new(trial::metadata(&options.data_dir)),
+            print_prefix: RefCell::new(String::new()),
+        });
+
+        let mut engine = Engine::new();
+        apply_limits(&mut engine, &options.limits, &shared);
+        catalog::register_all(&mut engine, &shared);
+
+        let mut sources = HashMap::new();
+        for def in &macro_defs {
+            // Every command name, the plotting ones included: a macro
+            // `save.rhai` would silently replace `save` otherwise.
+            if catalog::is_command(&def.name) {
+                return Err(ScriptError::plain(format!(
+                    "{}: a macro cannot be named `{}`: that is a command",
+                    def.origin, def.name
+                )));
+            }
+            register_macro_call(&mut engine, &shared, def, &options.limits).map_err(|e| {
+                ScriptError::plain(format!(
+                    "{}: cannot define macro `{}`: {e}",
+                    def.origin, def.name
+                ))
+            })?;
+        }
+        // Compile only after every macro's call syntax is known: macros call
+        // macros. The built-in ones (tested to compile) wait for their
+        // first call, so a script that calls none does not pay for them;
+        // a user's macro is compiled now, so its errors show at once.
+        for def in &macro_defs {
+            sources.insert(def.origin.clone(), def.text.clone());
+            if def.builtin {
+                continue;
+            }
+            refuse_dotted_macro(&def.origin, &def.text, &macro_defs, &sources)?;
+            let mut ast = engine.compile(&def.text).map_err(|e| {
+                ScriptError::from_parse(&macro_arity(e, &macro_defs), &def.origin, &sources)
+            })?;
+            ast.set_source(def.origin.as_str());
+            shared
+                .macros
+                .borrow_mut()
+                .insert(def.name.clone(), Rc::new(ast));
+        }
+
+        let mut session = Session {
+            engine,
+            scope: Scope::new(),
+            shared,
+            macro_defs,
+            sources,
+        };
+        session.push_constants();
+        Ok(session)
+    }
+
+    fn push_constants(&mut self) {
+        debug_assert_eq!(CONSTANTS, ["pie", "g"]);
+        self.scope.push_constant("pie", std::f64::consts::PI);
+        self.scope.push_constant("g", G);
+        // The trial's metadata: a variable, so a script may replace it.
+        let trial = self.shared.trial.borrow().clone();
+        self.scope.push("trial", Dynamic::from_map(trial));
+    }
+
+    /// Forgets every frame and variable, keeping the engine and macros.
+    pub fn reset(&mut self) {
+        let max = self.shared.ws.borrow().max_values();
+        let mut ws = Workspace::new();
+        ws.set_max_values(max);
+        *self.shared.ws.borrow_mut() = ws;
+        self.scope.clear();
+        self.push_constants();
+    }
+
+    /// Text put before every line `print` writes.
+    pub fn set_print_prefix(&mut self, prefix: &str) {
+        *self.shared.print_prefix.borrow_mut() = prefix.to_string();
+    }
+
+    /// Sets a script variable (`--set NAME=VALUE`).
+    /// The memo's constants (`pie`, `g`) are never replaced: a library
+    /// caller's attempt is ignored, as `--set` refuses it with a message.
+    pub fn set_var(&mut self, name: &str, value: Dynamic) {
+        if self.scope.is_constant(name) == Some(true) {
+            return;
+        }
+        self.scope.set_or_push(name, value);
+    }
+
+    /// A script variable's value.
+    pub fn var(&self, name: &str) -> Option<Dynamic> {
+        self.scope.get_value(name)
+    }
+
+    /// Names of the variables in scope (for completion and `:vars`).
+    pub fn var_names(&self) -> Vec<String> {
+        self.scope
+            .iter_raw()
+            .map(|(n, _, _)| n.to_string())
+            .collect()
+    }
+
+    /// The workspace, for dumps, plots and library callers.
+    pub fn workspace(&self) -> std::cell::Ref<'_, Workspace> {
+        self.shared.ws.borrow()
+    }
+
+    pub fn workspace_mut(&self) -> std::cell::RefMut<'_, Workspace> {
+        self.shared.ws.borrow_mut()
+    }
+
+    /// The macros this session knows, user ones first.
+    pub fn macros(&self) -> &[MacroDef] {
+        &self.macro_defs
+    }
+
+    pub fn sandbox(&self) -> std::cell::Ref<'_, Sandbox> {
+        self.shared.sandbox.borrow()
+    }
+
+    /// Points the session at another trial: reads resolve in `data_dir`,
+    /// writes in `out_dir`; frames and variables are forgotten (`reset`).
+    /// Batch workers use this to keep one engine for many trials.
+    pub fn retarget(&mut self, data_dir: PathBuf, out_dir: PathBuf) {
+        *self.shared.trial.borrow_mut() = trial::metadata(&data_dir);
+        self.shared.sandbox.borrow_mut().retarget(data_dir, out_dir);
+        self.reset();
+    }
+
+    /// Compiles a script, naming it `label` in errors.
+    pub fn compile(&mut self, label: &str, text: &str) -> Result<AST, ScriptError> {
+        self.sources.insert(label.to_string(), text.to_string());
+        refuse_dotted_macro(label, text, &self.macro_defs, &self.sources)?;
+        let mut ast = self.engine.compile(text).map_err(|e| {
+            ScriptError::from_parse(&macro_arity(e, &self.macro_defs), label, &self.sources)
+        })?;
+        ast.set_source(label);
+        Ok(ast)
+    }
+
+    /// Compiles a script file.
+    pub fn compile_file(&mut self, path: &Path) -> Result<AST, ScriptError> {
+        let text = crate::io::open::read_text(path, macros::MAX_MACRO_BYTES).map_err(|e| {
+            ScriptError::plain(match e {
+                crate::io::IoError::Read { path, source } => {
+                    format!("cannot read script '{}': {source}", path.display())
+                }
+                other => format!("cannot read script: {other}"),
+            })
+        })?;
+        self.compile(&path.display().to_string(), &text)
+    }
+
+    /// Runs a compiled script in the shared scope; returns its last value.
+    pub fn run_ast(&mut self, ast: &AST) -> Result<Dynamic, ScriptError> {
+        self.shared.run_started.set(Instant::now());
+        self.shared.printed.set(0);
+        let budget = self.shared.budget();
+        self.shared.ws.borrow_mut().set_budget(budget);
+        self.shared.macro_depth.set(0);
+        self.shared.outer_call_levels.set(0);
+        let label = ast.source().unwrap_or("<script>").to_string();
+        self.engine
+            .eval_ast_with_scope::<Dynamic>(&mut self.scope, ast)
+            .map_err(|e| ScriptError::from_eval(&e, &label, &self.sources))
+    }
+
+    /// Compiles and runs script text.
+    pub fn run_source(&mut self, label: &str, text: &str) -> Result<Dynamic, ScriptError> {
+        let ast = self.compile(label, text)?;
+        self.run_ast(&ast)
+    }
+
+    /// Compiles and runs a script file.
+    pub fn run_file(&mut self, path: &Path) -> Result<Dynamic, ScriptError> {
+        let ast = self.compile_file(path)?;
+        self.run_ast(&ast)
+    }
+}
+
+fn apply_limits(engine: &mut Engine, limits: &Limits, shared: &Rc<Shared>) {
+    engine.set_max_operations(limits.max_operations);
+    engine.set_max_call_levels(limits.max_call_levels);
+    engine.set_max_expr_depths(128, 64);
+    engine.set_max_string_size(limits.max_string_size);
+    engine.set_max_array_size(limits.max_array_size);
+    engine.set_max_map_size(1 << 16);
+    // `eval` compiles and runs text at run time: each level costs native
+    // stack that the call-depth limit does not see (a self-evaluating string
+    // aborted the process), and scripts never need it.
+    engine.disable_symbol("eval");
+    // `import` would read and run any `.rhai` file, outside the sandbox and
+    // without the macro loader's checks: macros are the way to share code.
+    engine.set_module_resolver(NoImports);
+    {
+        use std::io::Write;
+        let (out, err) = (shared.clone(), shared.clone());
+        let count = |shared: &Shared, text: &str| {
+            let total = shared.printed.get().saturating_add(text.len() as u64 + 1);
+            shared.printed.set(total);
+            total <= MAX_PRINT_BYTES
+        };
+        engine.on_print(move |text| {
+            if count(&out, text) {
+                // A closed stdout is the reader's choice, not a script error.
+                let prefix = out.print_prefix.borrow();
+                let _ = writeln!(std::io::stdout().lock(), "{prefix}{text}");
+            }
+        });
+        engine.on_debug(move |text, source, pos| {
+            if count(&err, text) {
+                let place = match (source, pos.line()) {
+                    (Some(s), Some(l)) => format!("{s}:{l}: "),
+                    (None, Some(l)) => format!("line {l}: "),
+                    _ => String::new(),
+                };
+                let _ = writeln!(std::io::stderr().lock(), "{place}{text}");
+            }
+        });
+    }
+    let shared = shared.clone();
+    let timeout = limits.timeout;
+    // Checked every 256 operations: one operation may be a slow native
+    // command, so 4096 of them could run far past the limit.
+    engine.on_progress(move |ops| {
+        if shared.printed.get() > MAX_PRINT_BYTES {
+            return Some(
+                format!(
+                    "it printed more than {} MB (the print and debug output limit)",
+                    MAX_PRINT_BYTES >> 20
+                )
+                .into(),
+            );
+        }
+        if ops % 256 == 0 && shared.run_started.get().elapsed() > timeout {
+            Some(
+                format!(
+                    "it ran longer than the time limit of {} s (--timeout)",
+                    timeout.as_secs_f64()
+                )
+                .into(),
+            )
+        } else {
+            None
+        }
+    });
+}
+
+/// The module resolver: refuses every `import` with a message saying why.
+struct NoImports;
+
+impl rhai::ModuleResolver for NoImports {
+    fn resolve(
+        &self,
+        _engine: &Engine,
+        _source: Option<&str>,
+        path: &str,
+        pos: Position,
+    ) -> Result<rhai::Shared<rhai::Module>, Box<EvalAltResult>> {
+        Err(Box::new(EvalAltResult::ErrorRuntime(
+            format!(
+                "import \"{}\": modules are disabled (a module could be read from anywhere); put shared code in a macro in a --macros folder",
+                path.escape_debug()
+            )
+            .into(),
+            pos,
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::script::Location;
+
+    #[test]
+    fn every_built_in_macro_compiles_and_passes_the_load_checks() {
+        // Built-in macros are compiled at their first call, so check here
+        // what loading checks for a user's macro.
+        let s = Session::new(SessionOptions::default()).unwrap();
+        let builtins: Vec<&MacroDef> = s.macro_defs.iter().filter(|d| d.builtin).collect();
+        assert!(builtins.len() >= 9, "{} built-in macros", builtins.len());
+        for def in builtins {
+            refuse_dotted_macro(&def.origin, &def.text, &s.macro_defs, &s.sources)
+                .unwrap_or_else(|e| panic!("{}: {}", def.name, e.message));
+            s.engine
+                .compile(&def.text)
+                .unwrap_or_else(|e| panic!("{} does not compile: {e}", def.name));
+        }
+    }
+
+    #[test]
+    fn a_macro_after_a_dot_is_a_syntax_error_not_a_parser_panic() {
+        let mut s = Session::new(SessionOptions::default()).unwrap();
+        let err = s
+            .run_source("t.rhai", "let x = 1;\nx.accs(1).y;\n")
+            .unwrap_err();
+        assert_eq!(
+            err.location,
+            Some(Location {
+                file: "t.rhai".into(),
+                line: 2,
+                column: 2
+            })
+        );
+        assert!(
+            err.message
+                .starts_with("syntax error: macro `accs` cannot follow a `.`"),
+            "{}",
+            err.message
+        );
+    }
+
+    #[test]
+    fn a_call_depth_limit_the_stack_cannot_hold_is_refused() {
+        let mut options = SessionOptions::default();
+        options.limits.max_call_levels = MAX_CALL_DEPTH + 1;
+        let err = Session::new(options).err().expect("refused");
+        assert!(err.message.contains("--max-call-depth"), "{}", err.message);
+        let mut options = SessionOptions::default();
+        options.limits.max_call_levels = MAX_CALL_DEPTH;
+        assert!(Session::new(options).is_ok());
+    }
+
+    #[test]
+    fn a_function_and_a_macro_calling_each_other_stop_at_the_call_depth() {
+        // Before the macro call counted its callers' levels, each macro level
+        // allowed a fresh 64 function levels and this overflowed the stack.
+        let dir = std::env::temp_dir().join(format!("script-mutual-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // sandbox-ok: a unit test writing its own fixture.
+        std::fs::write(
+            dir.join("pingpong.rhai"),
+            "// macro pingpong n\n// recursion through a function\n\
+             fn bounce(k, m) { if k > 0 { bounce(k - 1, m) } else { pingpong(m + 1) } }\n\
+             bounce(20, n);\n",
+        )
+        .unwrap();
+        let macro_dir = dir.clone();
+        // The binary's main thread has 8 MiB; give the test the same.
+        let message = std::thread::Builder::new()
+            .stack_size(8 << 20)
+            .spawn(move || {
+                let mut s = Session::new(SessionOptions {
+                    macro_dirs: vec![macro_dir],
+                    ..SessionOptions::default()
+                })
+                .unwrap();
+                s.run_source("t.rhai", "pingpong(1);").unwrap_err().message
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert!(
+            message.contains("nested more than 64 deep (--max-call-depth)"),
+            "{message}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
