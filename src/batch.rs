@@ -48,6 +48,54 @@ impl fmt::Display for Shard {
     }
 }
 
+/// Why a batch could not start, or its summary could not be written. A
+/// trial's own failure is not one of these: it is recorded in its
+/// `TrialOutcome` and the batch goes on.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    #[error("--jobs {jobs} is more than the {MAX_JOBS} worker threads a batch may start (0 means one per core)")]
+    TooManyJobs { jobs: usize },
+    #[error("'{}' exists and is not a regular file, so the batch's summary could not be written there; move it away first", .0.display())]
+    SummaryNotAFile(PathBuf),
+    /// The script does not load or compile (a rendered diagnostic).
+    #[error(transparent)]
+    Script(#[from] crate::script::ScriptError),
+    #[error("the output folder '{}' lies inside the trial folder '{}'; outputs never go into a data folder", out.display(), trial.display())]
+    OutInsideTrial { out: PathBuf, trial: PathBuf },
+    #[error("the trial folder '{}' lies inside the output folder '{}', where a trial's outputs could land on its recordings; give --out a folder of its own", trial.display(), out.display())]
+    TrialInsideOut { trial: PathBuf, out: PathBuf },
+    #[error("the trial folder '{}' is named like the batch summary '{summary}': its outputs and the summary would collide; rename the folder", trial.display())]
+    NamedLikeSummary { trial: PathBuf, summary: String },
+    #[error("trial folders '{}' and '{}' share the name '{name}', and their outputs would mix under '{}'", first.display(), second.display(), out.display())]
+    SameName {
+        first: PathBuf,
+        second: PathBuf,
+        name: String,
+        out: PathBuf,
+    },
+    #[error("cannot create the output folder '{}': {source}", path.display())]
+    CreateOut {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot open the lock '{}': {source}", path.display())]
+    OpenLock {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("another batch is writing into '{}' (it holds '{}'); wait for it or give --out another folder", out.display(), lock.display())]
+    Locked { out: PathBuf, lock: PathBuf },
+    #[error("cannot start the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+    #[error("summary: {0}")]
+    Summary(#[from] csv::Error),
+    #[error("cannot write '{}': {source}", path.display())]
+    WriteSummary {
+        path: PathBuf,
+        source: crate::io::IoError,
+    },
+}
+
 /// What to run, on what, and where the outputs go.
 #[derive(Debug, Clone)]
 pub struct BatchOptions {
@@ -110,26 +158,20 @@ fn trial_name(dir: &Path) -> String {
 fn preflight(
     options: &BatchOptions,
     trials: &[PathBuf],
-) -> Result<(Vec<String>, Vec<crate::script::MacroDef>), String> {
+) -> Result<(Vec<String>, Vec<crate::script::MacroDef>), BatchError> {
     if options.jobs > MAX_JOBS {
-        return Err(format!(
-            "error: --jobs {} is more than the {MAX_JOBS} worker threads a batch may start (0 means one per core)",
-            options.jobs
-        ));
+        return Err(BatchError::TooManyJobs { jobs: options.jobs });
     }
     let summary = summary_name(options.shard);
     let summary_path = options.out_dir.join(&summary);
     if let Ok(meta) = std::fs::symlink_metadata(&summary_path) {
         if !meta.is_file() {
-            return Err(format!(
-                "error: '{}' exists and is not a regular file, so the batch's summary could not be written there; move it away first",
-                summary_path.display()
-            ));
+            return Err(BatchError::SummaryNotAFile(summary_path));
         }
     }
-    let mut session = Session::new(options.session.clone()).map_err(|e| e.to_string())?;
+    let mut session = Session::new(options.session.clone())?;
     // `.mac` scripts are MAGIC's line syntax (crate::classic).
-    crate::classic::compile_file(&mut session, &options.script, None).map_err(|e| e.to_string())?;
+    crate::classic::compile_file(&mut session, &options.script, None)?;
 
     let out = crate::script::paths::resolve_lenient(&options.out_dir);
     let mut names: Vec<String> = Vec::with_capacity(trials.len());
@@ -137,42 +179,38 @@ fn preflight(
     for dir in trials {
         if let Ok(real) = std::fs::canonicalize(dir) {
             if out.starts_with(&real) {
-                return Err(format!(
-                    "error: the output folder '{}' lies inside the trial folder '{}'; outputs never go into a data folder",
-                    options.out_dir.display(),
-                    dir.display()
-                ));
+                return Err(BatchError::OutInsideTrial {
+                    out: options.out_dir.clone(),
+                    trial: dir.clone(),
+                });
             }
             if real.starts_with(&out) {
-                return Err(format!(
-                    "error: the trial folder '{}' lies inside the output folder '{}', where a trial's outputs could land on its recordings; give --out a folder of its own",
-                    dir.display(),
-                    options.out_dir.display()
-                ));
+                return Err(BatchError::TrialInsideOut {
+                    trial: dir.clone(),
+                    out: options.out_dir.clone(),
+                });
             }
         }
         let name = trial_name(dir);
         if name == summary {
-            return Err(format!(
-                "error: the trial folder '{}' is named like the batch summary '{summary}': its outputs and the summary would collide; rename the folder",
-                dir.display()
-            ));
+            return Err(BatchError::NamedLikeSummary {
+                trial: dir.clone(),
+                summary,
+            });
         }
         if let Some(other) = seen.insert(name.clone(), dir.clone()) {
-            return Err(format!(
-                "error: trial folders '{}' and '{}' share the name '{name}', and their outputs would mix under '{}'",
-                other.display(),
-                dir.display(),
-                options.out_dir.join(&name).display()
-            ));
+            return Err(BatchError::SameName {
+                first: other,
+                second: dir.clone(),
+                out: options.out_dir.join(&name),
+                name,
+            });
         }
         names.push(name);
     }
-    std::fs::create_dir_all(&options.out_dir).map_err(|e| {
-        format!(
-            "error: cannot create the output folder '{}': {e}",
-            options.out_dir.display()
-        )
+    std::fs::create_dir_all(&options.out_dir).map_err(|source| BatchError::CreateOut {
+        path: options.out_dir.clone(),
+        source,
     })?;
     Ok((names, session.macros().to_vec()))
 }
@@ -180,7 +218,7 @@ fn preflight(
 /// The checks `run` makes before any worker starts, for a caller that
 /// must know them passed before it takes the output folder's lock;
 /// returns the macros the batch will see.
-pub fn check(options: &BatchOptions) -> Result<Vec<crate::script::MacroDef>, String> {
+pub fn check(options: &BatchOptions) -> Result<Vec<crate::script::MacroDef>, BatchError> {
     preflight(options, &select_trials(&options.trials, options.shard)).map(|(_, m)| m)
 }
 
@@ -196,12 +234,10 @@ pub struct OutLock {
 }
 
 /// Takes the output folder's lock, or says another batch holds it.
-pub fn lock_out_dir(out_dir: &Path) -> Result<OutLock, String> {
-    std::fs::create_dir_all(out_dir).map_err(|e| {
-        format!(
-            "error: cannot create the output folder '{}': {e}",
-            out_dir.display()
-        )
+pub fn lock_out_dir(out_dir: &Path) -> Result<OutLock, BatchError> {
+    std::fs::create_dir_all(out_dir).map_err(|source| BatchError::CreateOut {
+        path: out_dir.to_path_buf(),
+        source,
     })?;
     let path = out_dir.join(".magic-batch.lock");
     // sandbox-ok: the batch's own lock file in the output folder the user
@@ -211,17 +247,19 @@ pub fn lock_out_dir(out_dir: &Path) -> Result<OutLock, String> {
         .truncate(false)
         .write(true)
         .open(&path)
-        .map_err(|e| format!("error: cannot open the lock '{}': {e}", path.display()))?;
+        .map_err(|source| BatchError::OpenLock {
+            path: path.clone(),
+            source,
+        })?;
     #[cfg(unix)]
     {
         use std::os::unix::io::AsRawFd;
         // SAFETY: flock on a descriptor this function owns; no memory is shared.
         if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } != 0 {
-            return Err(format!(
-                "error: another batch is writing into '{}' (it holds '{}'); wait for it or give --out another folder",
-                out_dir.display(),
-                path.display()
-            ));
+            return Err(BatchError::Locked {
+                out: out_dir.to_path_buf(),
+                lock: path,
+            });
         }
     }
     Ok(OutLock { _file: file })
@@ -262,7 +300,7 @@ pub fn remove_stale_temporaries(out_dir: &Path) {
 pub fn run(
     options: &BatchOptions,
     on_done: &(dyn Fn(&TrialOutcome) + Sync),
-) -> Result<Vec<TrialOutcome>, String> {
+) -> Result<Vec<TrialOutcome>, BatchError> {
     let trials = select_trials(&options.trials, options.shard);
     let (names, _) = preflight(options, &trials)?;
     // Workers get the main thread's 8 MiB of stack and more: the call-depth
@@ -271,8 +309,7 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)
         .stack_size(16 << 20)
-        .build()
-        .map_err(|e| format!("error: cannot start the worker threads: {e}"))?;
+        .build()?;
     let workers = pool.current_num_threads().min(trials.len()).max(1);
 
     let next = AtomicUsize::new(0);
@@ -421,7 +458,7 @@ pub fn one_line(error: &str) -> String {
 
 /// Writes `summary.csv`: trial, status, seconds, error, then one column per
 /// result name (in order of first appearance), empty where a trial has none.
-pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
+pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), BatchError> {
     let mut columns: Vec<&str> = Vec::new();
     for o in outcomes {
         for (k, _) in &o.results {
@@ -431,10 +468,9 @@ pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), Strin
         }
     }
     let mut w = csv::Writer::from_writer(Vec::new());
-    let csv_err = |e: csv::Error| format!("error: summary: {e}");
     let mut header = vec!["trial", "status", "seconds", "error"];
     header.extend(&columns);
-    w.write_record(&header).map_err(csv_err)?;
+    w.write_record(&header)?;
     for o in outcomes {
         let mut row = vec![
             o.trial.clone(),
@@ -446,11 +482,15 @@ pub fn write_summary(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), Strin
             let cell = o.results.iter().find(|(k, _)| k == c).map(|(_, v)| v);
             row.push(cell.cloned().unwrap_or_default());
         }
-        w.write_record(&row).map_err(csv_err)?;
+        w.write_record(&row)?;
     }
-    let bytes = w.into_inner().map_err(|e| format!("error: summary: {e}"))?;
-    crate::io::atomic::write(path, &bytes)
-        .map_err(|e| format!("error: cannot write '{}': {e}", path.display()))
+    let bytes = w
+        .into_inner()
+        .map_err(|e| BatchError::Summary(e.into_error().into()))?;
+    crate::io::atomic::write(path, &bytes).map_err(|source| BatchError::WriteSummary {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// The summary's file name: `summary.csv`, or `summary-shard-I-of-N.csv` so

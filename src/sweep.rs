@@ -88,12 +88,12 @@ impl MemoSensor {
             (SensorKind::Gyro, TableKind::Vert) => "pit.mg2",
             (SensorKind::Humino | SensorKind::Schinc | SensorKind::Gyro, TableKind::Horiz) => {
                 return Err(format!(
-                    "error: --sensor {kind} --table horiz: the yawing table does not move the {kind}'s pitch, so there is no input to sweep; use --table vert (the memo's setup)"
+                    "--sensor {kind} --table horiz: the yawing table does not move the {kind}'s pitch, so there is no input to sweep; use --table vert (the memo's setup)"
                 ))
             }
             (SensorKind::Watson | SensorKind::Schacc, _) => {
                 return Err(format!(
-                    "error: --sensor {kind}: its true input (a rate or a specific force) is not a channel the data system records, so the sweep cannot measure it against one; the sweep takes humino, schinc or gyro on --table vert"
+                    "--sensor {kind}: its true input (a rate or a specific force) is not a channel the data system records, so the sweep cannot measure it against one; the sweep takes humino, schinc or gyro on --table vert"
                 ))
             }
         };
@@ -125,7 +125,7 @@ impl SweepSensor for MemoSensor {
     }
 
     fn simulate(&self, table_hz: f64, options: &SweepOptions) -> Result<Trial, String> {
-        rig::simulate_in_memory(&self.spec(table_hz, options)).map_err(|e| format!("error: {e}"))
+        rig::simulate_in_memory(&self.spec(table_hz, options)).map_err(|e| format!("{e}"))
     }
 
     fn signals(&self, trial: &Trial) -> Result<(Signal, Signal), String> {
@@ -183,7 +183,7 @@ impl FileSensor {
         use rig::channel::{Recording, Senses};
         if table != TableKind::Vert {
             return Err(format!(
-                "error: --sensor-file {path} --table {table}: the sweep drives the pitching table (--table vert), whose angle is the true input"
+                "--sensor-file {path} --table {table}: the sweep drives the pitching table (--table vert), whose angle is the true input"
             ));
         }
         let measurable = |c: &rig::channel::ChannelDef| {
@@ -195,20 +195,20 @@ impl FileSensor {
                 let c = sensor.channel(name).ok_or_else(|| {
                     let names: Vec<&str> = sensor.channels.iter().map(|c| c.name.as_str()).collect();
                     format!(
-                        "error: --channel {name}: {path} has no such channel (it has {})",
+                        "--channel {name}: {path} has no such channel (it has {})",
                         names.join(", ")
                     )
                 })?;
                 if !measurable(c) {
                     return Err(format!(
-                        "error: --channel {name}: the sweep measures a channel recorded through the rig's data system that reads pitch (pendulum_angle or platform_pitch), against phi.mg2; {name} is not one"
+                        "--channel {name}: the sweep measures a channel recorded through the rig's data system that reads pitch (pendulum_angle or platform_pitch), against phi.mg2; {name} is not one"
                     ));
                 }
                 c
             }
             None => sensor.channels.iter().find(|c| measurable(c)).ok_or_else(|| {
                 format!(
-                    "error: --sensor-file {path}: no channel the sweep can measure (one recorded through the rig's data system that reads pitch: pendulum_angle or platform_pitch); a logged IMU's channels have no recorded true input"
+                    "--sensor-file {path}: no channel the sweep can measure (one recorded through the rig's data system that reads pitch: pendulum_angle or platform_pitch); a logged IMU's channels have no recorded true input"
                 )
             })?,
         };
@@ -250,7 +250,7 @@ impl SweepSensor for FileSensor {
     }
 
     fn simulate(&self, table_hz: f64, options: &SweepOptions) -> Result<Trial, String> {
-        rig::engine::run(&self.spec(table_hz, options)).map_err(|e| format!("error: {e}"))
+        rig::engine::run(&self.spec(table_hz, options)).map_err(|e| format!("{e}"))
     }
 
     fn signals(&self, trial: &Trial) -> Result<(Signal, Signal), String> {
@@ -305,8 +305,8 @@ fn check_spec<E: std::fmt::Display>(
     validate: impl Fn(f64) -> Result<(), E>,
     table_hz: f64,
 ) -> Result<(), String> {
-    validate(0.0).map_err(|e| format!("error: {e}"))?;
-    validate(table_hz).map_err(|e| format!("error: --table-hz {table_hz}: {e}"))
+    validate(0.0).map_err(|e| format!("{e}"))?;
+    validate(table_hz).map_err(|e| format!("--table-hz {table_hz}: {e}"))
 }
 
 /// ẍ + 2ζẋ + ω0²x = ω0²u at s = iω: ω0² / (ω0² − ω² + 2iζω). Its modulus is
@@ -322,12 +322,12 @@ pub fn oscillator_response(osc: &Oscillator, f_hz: f64) -> Complex<f64> {
 pub fn data_system_signal(trial: &Trial, file: &str) -> Result<Signal, String> {
     let counts = trial
         .channel(file)
-        .ok_or_else(|| format!("error: the trial has no channel '{file}'"))?;
+        .ok_or_else(|| format!("the trial has no channel '{file}'"))?;
     let cal = trial
         .record
         .channels
         .get(file)
-        .ok_or_else(|| format!("error: trial.toml records no calibration for '{file}'"))?
+        .ok_or_else(|| format!("trial.toml records no calibration for '{file}'"))?
         .calibration;
     Ok(Signal {
         values: counts.iter().map(|&c| cal.to_value(c as f64)).collect(),
@@ -427,8 +427,7 @@ pub fn default_frequencies() -> Vec<f64> {
 pub fn parse_frequencies(text: &str) -> Result<Vec<f64>, String> {
     if text.trim().is_empty() {
         return Err(
-            "error: --table-hz is empty: give one or more frequencies in Hz, as 0.05,0.1,0.2"
-                .into(),
+            "--table-hz is empty: give one or more frequencies in Hz, as 0.05,0.1,0.2".into(),
         );
     }
     text.split(',')
@@ -437,7 +436,7 @@ pub fn parse_frequencies(text: &str) -> Result<Vec<f64>, String> {
             let item = item.trim();
             let bad = |why: &str| {
                 format!(
-                    "error: --table-hz item {} {why}: give frequencies in Hz separated by commas, as 0.05,0.1,0.2",
+                    "--table-hz item {} {why}: give frequencies in Hz separated by commas, as 0.05,0.1,0.2",
                     i + 1
                 )
             };
@@ -467,47 +466,49 @@ pub fn trial_name(f_hz: f64) -> String {
 }
 
 /// Checks everything before anything is written; returns the trial folders.
-pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<PathBuf>, String> {
+pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<PathBuf>, SweepError> {
     let freqs = &options.frequencies_hz;
     if freqs.is_empty() {
-        return Err("error: no frequencies to sweep: give --table-hz F1,F2,…".into());
+        return Err(SweepError::Refused(
+            "no frequencies to sweep: give --table-hz F1,F2,…".into(),
+        ));
     }
     if options.jobs > crate::batch::MAX_JOBS {
         return Err(format!(
-            "error: --jobs {} is more than the {} worker threads a sweep may start (0 means one per core)",
+            "--jobs {} is more than the {} worker threads a sweep may start (0 means one per core)",
             options.jobs,
             crate::batch::MAX_JOBS
-        ));
+        )
+        .into());
     }
     if !(options.amplitude_deg.is_finite() && options.amplitude_deg > 0.0) {
         return Err(format!(
-            "error: --amplitude-deg {}: the table must move to be swept; give an amplitude above 0 (at most 45)",
+            "--amplitude-deg {}: the table must move to be swept; give an amplitude above 0 (at most 45)",
             options.amplitude_deg
-        ));
+        ).into());
     }
     let record_s = options.points as f64 / crate::memo::SAMPLE_HZ;
     let mut names: Vec<String> = Vec::with_capacity(freqs.len());
     for &f in freqs {
         if !(f.is_finite() && f > 0.0) {
             return Err(format!(
-                "error: --table-hz {f}: a sweep frequency must be above 0 Hz (0 is the table still)"
-            ));
+                "--table-hz {f}: a sweep frequency must be above 0 Hz (0 is the table still)"
+            )
+            .into());
         }
         sensor.check(f, options)?;
         if f * record_s < MIN_CYCLES {
             return Err(format!(
-                "error: --table-hz {f}: {} points at {} Hz hold {:.1} cycles, fewer than the {MIN_CYCLES} a sine fit needs; give --points {} or more",
+                "--table-hz {f}: {} points at {} Hz hold {:.1} cycles, fewer than the {MIN_CYCLES} a sine fit needs; give --points {} or more",
                 options.points,
                 crate::memo::SAMPLE_HZ,
                 f * record_s,
                 (MIN_CYCLES / f * crate::memo::SAMPLE_HZ).ceil()
-            ));
+            ).into());
         }
         let name = trial_name(f);
         if names.contains(&name) {
-            return Err(format!(
-                "error: --table-hz lists {f} Hz twice (trial folder '{name}')"
-            ));
+            return Err(format!("--table-hz lists {f} Hz twice (trial folder '{name}')").into());
         }
         names.push(name);
     }
@@ -522,31 +523,28 @@ pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<Pat
             &format!("{workers} trials of {} points held at once", options.points),
             workers * options.points as u64 * BYTES_PER_POINT,
         )
-        .map_err(|e| format!("error: {e}; give fewer --points or --jobs"))?;
+        .map_err(|e| format!("{e}; give fewer --points or --jobs"))?;
 
     let out = &options.out_dir;
     if let Ok(meta) = std::fs::symlink_metadata(out) {
         if !meta.is_dir() {
-            return Err(format!(
-                "error: --out '{}' exists and is not a folder",
-                out.display()
-            ));
+            return Err(format!("--out '{}' exists and is not a folder", out.display()).into());
         }
         if let Some(file) = recording_in(out)? {
             return Err(format!(
-                "error: --out '{}' is a trial folder (it holds {file}); a sweep writes its trials into folders of its own, never into a data folder: give --out a new folder",
+                "--out '{}' is a trial folder (it holds {file}); a sweep writes its trials into folders of its own, never into a data folder: give --out a new folder",
                 out.display()
-            ));
+            ).into());
         }
     }
     let resolved = crate::script::paths::resolve_lenient(out);
     if let Some(parent) = resolved.parent().filter(|p| p.is_dir()) {
         if let Some(file) = recording_in(parent)? {
             return Err(format!(
-                "error: --out '{}' lies inside the trial folder '{}' (it holds {file}); outputs never go into a data folder: give --out a folder of its own",
+                "--out '{}' lies inside the trial folder '{}' (it holds {file}); outputs never go into a data folder: give --out a folder of its own",
                 out.display(),
                 parent.display()
-            ));
+            ).into());
         }
     }
     let dirs: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
@@ -556,25 +554,26 @@ pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<Pat
         };
         if !meta.is_dir() {
             return Err(format!(
-                "error: '{}' exists and is not a folder, so this frequency's trial cannot go there; move it away",
+                "'{}' exists and is not a folder, so this frequency's trial cannot go there; move it away",
                 dir.display()
-            ));
+            ).into());
         }
         if !options.overwrite {
             if let Some(file) = recording_in(dir)? {
                 return Err(format!(
-                    "error: '{}' already holds a trial ({file}) from an earlier sweep; give --overwrite to replace the sweep's trials, or another --out",
+                    "'{}' already holds a trial ({file}) from an earlier sweep; give --overwrite to replace the sweep's trials, or another --out",
                     dir.display()
-                ));
+                ).into());
             }
         }
     }
     for output in ["bode.csv", "bode.png"] {
         if out.join(output).is_dir() {
             return Err(format!(
-                "error: '{}' is a folder, so the sweep's {output} could not be written; move it away",
+                "'{}' is a folder, so the sweep's {output} could not be written; move it away",
                 out.join(output).display()
-            ));
+            )
+            .into());
         }
     }
     Ok(dirs)
@@ -582,8 +581,8 @@ pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<Pat
 
 /// The first recording (`.mg2` file) or `trial.toml` in `dir`, if any.
 fn recording_in(dir: &Path) -> Result<Option<String>, String> {
-    let listing = std::fs::read_dir(dir)
-        .map_err(|e| format!("error: cannot list '{}': {e}", dir.display()))?;
+    let listing =
+        std::fs::read_dir(dir).map_err(|e| format!("cannot list '{}': {e}", dir.display()))?;
     let mut found: Vec<String> = listing
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
@@ -601,6 +600,30 @@ pub struct PointOutcome {
     pub result: Result<BodePoint, String>,
 }
 
+/// Why a sweep could not run or could not finish. Each message names the
+/// flag or the file to change.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The sweep as asked cannot run (the sensor, the frequencies, the
+    /// options or the output folder), or a step of it failed.
+    #[error("{0}")]
+    Refused(String),
+    /// Another batch or sweep holds the output folder, or it cannot be made.
+    #[error(transparent)]
+    OutFolder(#[from] crate::batch::BatchError),
+    #[error("cannot start the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+    /// Some frequencies failed; bode.csv is written only for a whole sweep.
+    #[error("the sweep failed at {} of {total} frequencies, so bode.csv was not written:\n{}", failures.len(), failures.join("\n"))]
+    Incomplete { failures: Vec<String>, total: usize },
+}
+
+impl From<String> for SweepError {
+    fn from(message: String) -> Self {
+        SweepError::Refused(message)
+    }
+}
+
 /// Runs the sweep: checks, takes the output folder's lock, simulates and
 /// writes one trial per frequency in parallel, measures each, then writes
 /// `bode.csv` and `bode.png`. `on_done` is called as each trial ends.
@@ -608,14 +631,13 @@ pub fn run(
     sensor: &dyn SweepSensor,
     options: &SweepOptions,
     on_done: &(dyn Fn(&PointOutcome) + Sync),
-) -> Result<Sweep, String> {
+) -> Result<Sweep, SweepError> {
     let dirs = check(sensor, options)?;
     let _lock = crate::batch::lock_out_dir(&options.out_dir)?;
     crate::batch::remove_stale_temporaries(&options.out_dir);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)
-        .build()
-        .map_err(|e| format!("error: cannot start the worker threads: {e}"))?;
+        .build()?;
     let outcomes: Vec<PointOutcome> = pool.install(|| {
         options
             .frequencies_hz
@@ -648,12 +670,10 @@ pub fn run(
         })
         .collect();
     if !failed.is_empty() {
-        return Err(format!(
-            "error: the sweep failed at {} of {} frequencies, so bode.csv was not written:\n{}",
-            failed.len(),
-            outcomes.len(),
-            failed.join("\n")
-        ));
+        return Err(SweepError::Incomplete {
+            failures: failed,
+            total: outcomes.len(),
+        });
     }
     let sweep = Sweep {
         label: sensor.label(),
@@ -678,11 +698,11 @@ fn one_trial(
     options
         .budget
         .check_time()
-        .map_err(|e| format!("error: the sweep stopped: {e}"))?;
+        .map_err(|e| format!("the sweep stopped: {e}"))?;
     let trial = sensor.simulate(f, options)?;
     trial
         .write(dir, options.overwrite)
-        .map_err(|e| format!("error: {e}"))?;
+        .map_err(|e| format!("{e}"))?;
     let (reading, input) = sensor.signals(&trial)?;
     measure(&reading, &input, f, sensor.model_response(f))
 }
@@ -698,7 +718,7 @@ pub fn measure(
     let fit = |s: &Signal, what: &str| {
         sinefit(&s.values, s.sample_hz, s.start_s, f_hz)
             .map(|(fit, _)| fit)
-            .map_err(|e| format!("error: the sine fit of the {what} at {f_hz} Hz: {e}"))
+            .map_err(|e| format!("the sine fit of the {what} at {f_hz} Hz: {e}"))
     };
     let out = fit(reading, "reading")?;
     let inp = fit(input, "true input")?;
@@ -709,7 +729,7 @@ pub fn measure(
         .max(1e-9 * (inp.offset.abs() + inp.amplitude));
     if !(inp.amplitude.is_finite() && inp.amplitude > floor) {
         return Err(format!(
-            "error: the true input shows no motion at {f_hz} Hz (amplitude {:.3e}, residual {:.3e})",
+            "the true input shows no motion at {f_hz} Hz (amplitude {:.3e}, residual {:.3e})",
             inp.amplitude, inp.rms_residual
         ));
     }
@@ -833,12 +853,12 @@ pub fn write_outputs(
     let png = out_dir.join("bode.png");
     bode_data(sensor, sweep)
         .save(&png)
-        .map_err(|e| format!("error: the Bode figure '{}': {e}", png.display()))?;
+        .map_err(|e| format!("the Bode figure '{}': {e}", png.display()))?;
     crate::io::atomic::write(
         &out_dir.join("bode.csv"),
         bode_csv(&sweep.points).as_bytes(),
     )
-    .map_err(|e| format!("error: {e}"))?;
+    .map_err(|e| format!("{e}"))?;
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! `magic batch`: one script over many trial folders, a progress bar, and
 //! `summary.csv`.
 
+use super::error::CliResult;
 use super::run::LimitArgs;
 use crate::batch::{BatchOptions, Shard, TrialOutcome};
 use crate::script::SessionOptions;
@@ -40,14 +41,14 @@ pub struct BatchArgs {
     pub limits: LimitArgs,
 }
 
-pub fn batch(args: BatchArgs) -> Result<(), String> {
+pub fn batch(args: BatchArgs) -> CliResult {
     let options = BatchOptions {
         script: args.script,
         trials: args.trials,
         out_dir: args.out.clone(),
         jobs: args.jobs,
         shard: args.shard,
-        vars: super::set::parse_all(&args.set).map_err(|e| format!("error: {e}"))?,
+        vars: super::set::parse_all(&args.set)?,
         session: SessionOptions {
             macro_dirs: args.macro_dirs,
             allow_any_path: args.limits.allow_any_path,
@@ -92,7 +93,7 @@ pub fn batch(args: BatchArgs) -> Result<(), String> {
         summary.display()
     );
     if failed > 0 {
-        Err(format!("batch: {line}"))
+        Err(format!("batch: {line}").into())
     } else {
         println!("{line}");
         Ok(())

@@ -1,6 +1,7 @@
 //! `magic translate` (a `.mac` file's Rhai equivalent) and `magic compare`
 //! (two scripts of either syntax on one trial, frame by frame).
 
+use super::error::CliResult;
 use super::run::{check_folders, parse_frame_list, LimitArgs};
 use crate::classic::{self, Syntax};
 use crate::script::{Session, SessionOptions};
@@ -20,19 +21,17 @@ pub struct TranslateArgs {
     pub out_dir: Option<PathBuf>,
 }
 
-pub fn translate(args: TranslateArgs) -> Result<(), String> {
+pub fn translate(args: TranslateArgs) -> CliResult {
     let label = args.file.display().to_string();
-    let text =
-        crate::script::macros::read_macro_text(&args.file).map_err(|e| format!("error: {e}"))?;
+    let text = crate::script::macros::read_macro_text(&args.file)?;
     let mut dirs = args.macro_dirs.clone();
     dirs.extend(crate::script::macros::env_dirs());
-    let defs = crate::script::macros::load(&dirs).map_err(|e| format!("error: {e}"))?;
+    let defs = crate::script::macros::load(&dirs)?;
     let stem = args
         .file
         .file_stem()
         .map_or("script".to_string(), |s| s.to_string_lossy().into_owned());
-    let files = classic::translate_file(&label, &stem, &text, &classic::signatures(&defs))
-        .map_err(|e| e.to_string())?;
+    let files = classic::translate_file(&label, &stem, &text, &classic::signatures(&defs))?;
     match &args.out_dir {
         None => {
             let mut text = String::new();
@@ -49,11 +48,10 @@ pub fn translate(args: TranslateArgs) -> Result<(), String> {
         }
         Some(dir) => {
             std::fs::create_dir_all(dir)
-                .map_err(|e| format!("error: cannot create '{}': {e}", dir.display()))?;
+                .map_err(|e| format!("cannot create '{}': {e}", dir.display()))?;
             for (name, body) in &files {
                 let path = dir.join(name);
-                crate::io::atomic::write(&path, body.as_bytes())
-                    .map_err(|e| format!("error: {e}"))?;
+                crate::io::atomic::write(&path, body.as_bytes())?;
                 println!("{}", path.display());
             }
         }
@@ -103,12 +101,13 @@ pub struct CompareArgs {
     pub limits: LimitArgs,
 }
 
-pub fn compare(args: CompareArgs) -> Result<(), String> {
+pub fn compare(args: CompareArgs) -> CliResult {
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
         return Err(format!(
-            "error: --tolerance must be a number of at least 0, found {}",
+            "--tolerance must be a number of at least 0, found {}",
             args.tolerance
-        ));
+        )
+        .into());
     }
     let frames = args.frames.as_deref().map(parse_frame_list).transpose()?;
     let a = run_one(&args, &args.a, "a", &args.macro_dirs_a)?;
@@ -135,10 +134,7 @@ pub fn compare(args: CompareArgs) -> Result<(), String> {
     print_out(&text);
     let departing = diffs.iter().filter(|d| !d.agrees(args.tolerance)).count();
     if args.check && departing > 0 {
-        return Err(format!(
-            "error: {departing} of {} frames depart (--check)",
-            diffs.len()
-        ));
+        return Err(format!("{departing} of {} frames depart (--check)", diffs.len()).into());
     }
     Ok(())
 }
@@ -154,7 +150,7 @@ fn run_one(
     script: &Path,
     side: &str,
     own_macros: &[PathBuf],
-) -> Result<Session, String> {
+) -> CliResult<Session> {
     let out = args.out.join(side);
     let mut macro_dirs = own_macros.to_vec();
     macro_dirs.extend(args.macro_dirs.iter().cloned());
@@ -166,14 +162,13 @@ fn run_one(
         allow_any_path: args.limits.allow_any_path,
         limits: args.limits.limits()?,
     };
-    let vars = super::set::parse_all(&args.set).map_err(|e| format!("error: {e}"))?;
-    let mut session = Session::new(options).map_err(|e| e.to_string())?;
+    let vars = super::set::parse_all(&args.set)?;
+    let mut session = Session::new(options)?;
     for (name, value) in &vars {
         session.set_var(name, value.to_dynamic());
     }
-    let ast =
-        classic::compile_file(&mut session, script, None::<Syntax>).map_err(|e| e.to_string())?;
-    let _ = session.run_ast(&ast).map_err(|e| e.to_string())?;
+    let ast = classic::compile_file(&mut session, script, None::<Syntax>)?;
+    let _ = session.run_ast(&ast)?;
     Ok(session)
 }
 

@@ -3,6 +3,7 @@
 
 mod batch;
 mod classic;
+mod error;
 mod paper;
 mod repl;
 mod run;
@@ -11,6 +12,7 @@ mod sweep;
 mod trial;
 
 use clap::{Args, Parser, Subcommand};
+use error::CliResult;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -149,10 +151,10 @@ pub fn checked_dump_list(args: &[&str]) -> Option<Vec<i64>> {
     }
 }
 
-fn list_macros(args: MacroArgs) -> Result<(), String> {
+fn list_macros(args: MacroArgs) -> CliResult {
     let mut dirs = args.macro_dirs;
     dirs.extend(crate::script::macros::env_dirs());
-    let defs = crate::script::macros::load(&dirs).map_err(|e| format!("error: {e}"))?;
+    let defs = crate::script::macros::load(&dirs)?;
     let width = defs
         .iter()
         .map(|d| d.name.len() + d.params.join(" ").len() + 1)
@@ -170,7 +172,7 @@ fn list_macros(args: MacroArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn help(args: HelpArgs) -> Result<(), String> {
+fn help(args: HelpArgs) -> CliResult {
     if args.markdown {
         print!("{}", crate::script::catalog::markdown());
         return Ok(());
@@ -226,10 +228,10 @@ pub(crate) fn help_text(command: Option<&str>) -> Result<String, String> {
                 .take(3)
                 .collect();
             return Err(if near.is_empty() {
-                format!("error: no command or macro named `{name}`; `magic help` lists them")
+                format!("no command or macro named `{name}`; `magic help` lists them")
             } else {
                 format!(
-                    "error: no command or macro named `{name}` (did you mean {}?); `magic help` lists them",
+                    "no command or macro named `{name}` (did you mean {}?); `magic help` lists them",
                     near.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")
                 )
             });

@@ -1,5 +1,6 @@
 //! `magic paper`: the memo's figures and a report from simulated trials.
 
+use super::error::CliResult;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -22,7 +23,7 @@ pub struct PaperArgs {
     residuals: bool,
 }
 
-pub fn paper(args: PaperArgs) -> Result<(), String> {
+pub fn paper(args: PaperArgs) -> CliResult {
     let options = crate::paper::PaperOptions {
         out_dir: args.out,
         threads: args.threads,

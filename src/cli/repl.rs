@@ -60,7 +60,7 @@ fn config_dir() -> Option<PathBuf> {
         .or_else(|| dirs::config_dir().map(|d| d.join("magic")))
 }
 
-pub fn repl(args: ReplArgs) -> Result<(), String> {
+pub fn repl(args: ReplArgs) -> super::error::CliResult {
     super::run::check_folders(&args.data, &args.out, args.limits.allow_any_path)?;
     let session = Session::new(SessionOptions {
         data_dir: args.data.clone(),
@@ -68,14 +68,13 @@ pub fn repl(args: ReplArgs) -> Result<(), String> {
         macro_dirs: args.macro_dirs.clone(),
         allow_any_path: args.limits.allow_any_path,
         limits: args.limits.limits()?,
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     super::note_shadowed_macros(session.macros());
     let interactive = std::io::stdin().is_terminal();
     let mut repl = Repl::new(session);
 
     let mut editor: Editor<ReplHelper, DefaultHistory> =
-        Editor::new().map_err(|e| format!("error: cannot start the line editor: {e}"))?;
+        Editor::new().map_err(|e| format!("cannot start the line editor: {e}"))?;
     editor.set_helper(Some(ReplHelper {
         names: repl.completion_names(),
     }));
@@ -116,7 +115,7 @@ pub fn repl(args: ReplArgs) -> Result<(), String> {
                 }
                 Err(ReadlineError::Interrupted) => continue,
                 Err(ReadlineError::Eof) => break,
-                Err(e) => return Err(format!("error: reading input: {e}")),
+                Err(e) => return Err(format!("reading input: {e}").into()),
             }
         }
     } else {
@@ -134,7 +133,8 @@ pub fn repl(args: ReplArgs) -> Result<(), String> {
         return Err(format!(
             "repl: {} of the entries read from standard input failed",
             repl.failures
-        ));
+        )
+        .into());
     }
     Ok(())
 }
@@ -208,7 +208,7 @@ impl Repl {
             "help" | "h" => match super::help_text(rest.first().copied()) {
                 Ok(text) if rest.is_empty() => println!("{META_HELP}\n{text}"),
                 Ok(text) => print!("{text}"),
-                Err(e) => self.fail(e),
+                Err(e) => self.fail(format!("error: {e}")),
             },
             "frames" => self.frames(),
             "vars" => self.vars(),
@@ -490,7 +490,7 @@ const MAX_PIPED_ENTRY: usize = 1 << 20;
 fn run_piped(
     repl: &mut Repl,
     editor: &mut Editor<ReplHelper, DefaultHistory>,
-) -> Result<(), String> {
+) -> super::error::CliResult {
     use std::io::BufRead;
     let stdin = std::io::stdin();
     let mut pending = String::new();
@@ -500,7 +500,7 @@ fn run_piped(
         line.clear();
         let read = reader
             .read_line(&mut line)
-            .map_err(|e| format!("error: reading input: {e}"))?;
+            .map_err(|e| format!("reading input: {e}"))?;
         if read == 0 {
             break;
         }

@@ -1,5 +1,6 @@
 //! `magic run`: one script on one trial folder, with an optional CSV dump.
 
+use super::error::CliResult;
 use crate::script::{Limits, Session, SessionOptions};
 use clap::Args;
 use rhai::Dynamic;
@@ -66,19 +67,18 @@ pub struct LimitArgs {
 
 impl LimitArgs {
     pub fn limits(&self) -> Result<Limits, String> {
-        let timeout =
-            crate::budget::timeout_from_secs(self.timeout).map_err(|e| format!("error: {e}"))?;
+        let timeout = crate::budget::timeout_from_secs(self.timeout)?;
         if self.max_memory == 0 {
-            return Err("error: --max-memory must be at least 1 (MB)".into());
+            return Err("--max-memory must be at least 1 (MB)".into());
         }
         if self.max_frame_values == 0 {
-            return Err("error: --max-frame-values must be at least 1".into());
+            return Err("--max-frame-values must be at least 1".into());
         }
         // 0 would mean "no limit" to Rhai: a string or array could then
         // grow until the allocator aborts. (--max-operations 0 is allowed:
         // the timeout still bounds the run.)
         if self.max_string == 0 || self.max_array == 0 {
-            return Err("error: --max-string and --max-array must be at least 1".into());
+            return Err("--max-string and --max-array must be at least 1".into());
         }
         Ok(Limits {
             max_operations: self.max_operations,
@@ -93,7 +93,7 @@ impl LimitArgs {
     }
 }
 
-pub fn run(args: RunArgs) -> Result<(), String> {
+pub fn run(args: RunArgs) -> CliResult {
     let options = SessionOptions {
         data_dir: args.data.clone(),
         out_dir: args.out.clone(),
@@ -103,15 +103,14 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     };
     check_folders(&args.data, &args.out, args.limits.allow_any_path)?;
     let dump = args.dump.as_deref().map(parse_frame_list).transpose()?;
-    let vars = super::set::parse_all(&args.set).map_err(|e| format!("error: {e}"))?;
-    let mut session = Session::new(options).map_err(|e| e.to_string())?;
+    let vars = super::set::parse_all(&args.set)?;
+    let mut session = Session::new(options)?;
     super::note_shadowed_macros(session.macros());
     for (name, value) in &vars {
         session.set_var(name, value.to_dynamic());
     }
-    let ast = crate::classic::compile_file(&mut session, &args.script, args.syntax)
-        .map_err(|e| e.to_string())?;
-    let value = session.run_ast(&ast).map_err(|e| e.to_string())?;
+    let ast = crate::classic::compile_file(&mut session, &args.script, args.syntax)?;
+    let value = session.run_ast(&ast)?;
     if !value.is_unit() {
         print_value(&value);
     }
@@ -123,9 +122,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             .into_iter()
             .partition(|&f| ws.frame(f as usize).is_some());
         if frames.is_empty() {
-            return Err(
-                "error: --dump: none of the frames asked for was written by the script".into(),
-            );
+            return Err("--dump: none of the frames asked for was written by the script".into());
         }
         if !unwritten.is_empty() {
             eprintln!(
@@ -142,7 +139,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
                     source: crate::io::IoError::write(Path::new("<stdout>"), source),
                 })
             })
-            .map_err(|e| format!("error: --dump: {e}"))?;
+            .map_err(|e| format!("--dump: {e}"))?;
         } else {
             let mut protected = vec![args.data.clone()];
             protected.extend(args.macro_dirs.iter().cloned());
@@ -153,7 +150,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
                 args.limits.allow_any_path,
             )?;
             ws.writecsv(&path, &frames)
-                .map_err(|e| format!("error: --dump: {e}"))?;
+                .map_err(|e| format!("--dump: {e}"))?;
         }
     }
     Ok(())
@@ -161,12 +158,9 @@ pub fn run(args: RunArgs) -> Result<(), String> {
 
 /// The data folder exists, and the output folder cannot reach its
 /// recordings (unless every path is allowed). Shared by `run` and `repl`.
-pub fn check_folders(data: &Path, out: &Path, allow_any_path: bool) -> Result<(), String> {
+pub fn check_folders(data: &Path, out: &Path, allow_any_path: bool) -> CliResult {
     if !data.is_dir() {
-        return Err(format!(
-            "error: the data folder '{}' does not exist",
-            data.display()
-        ));
+        return Err(format!("the data folder '{}' does not exist", data.display()).into());
     }
     if !allow_any_path {
         crate::script::paths::check_out_dir(data, out)?;
@@ -206,14 +200,14 @@ fn describe_frames(frames: &[i64]) -> String {
 
 /// `1-40,51,53-56` into frame numbers.
 pub fn parse_frame_list(text: &str) -> Result<Vec<i64>, String> {
-    let bad = || format!("error: --dump expects frames like 1-40 or 1,2,51, found '{text}'");
+    let bad = || format!("--dump expects frames like 1-40 or 1,2,51, found '{text}'");
     let max = crate::frames::MAX_FRAMES as i64;
     let check = |f: i64| {
         if (1..=max).contains(&f) {
             Ok(f)
         } else {
             Err(format!(
-                "error: --dump: frame {f} does not exist: frames are numbered 1 to {max}"
+                "--dump: frame {f} does not exist: frames are numbered 1 to {max}"
             ))
         }
     };
@@ -236,7 +230,7 @@ pub fn parse_frame_list(text: &str) -> Result<Vec<i64>, String> {
     }
     if frames.len() > crate::frames::MAX_FRAMES {
         return Err(format!(
-            "error: --dump lists {} frames, more than the {max} a workspace holds",
+            "--dump lists {} frames, more than the {max} a workspace holds",
             frames.len()
         ));
     }

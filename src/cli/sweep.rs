@@ -1,6 +1,7 @@
 //! `magic sweep`: a Bode sweep of one sensor on the twin, `bode.csv`,
 //! `bode.png` and the table on standard output.
 
+use super::error::CliResult;
 use crate::rig::{SensorKind, TableKind};
 use crate::sweep::{FileSensor, MemoSensor, SweepOptions, SweepSensor};
 use clap::Args;
@@ -56,13 +57,12 @@ pub struct SweepArgs {
     pub max_memory: u64,
 }
 
-pub fn sweep(args: SweepArgs) -> Result<(), String> {
+pub fn sweep(args: SweepArgs) -> CliResult {
     // A sensor file is one more implementation of `SweepSensor`.
     match (&args.sensor, &args.sensor_file) {
         (Some(kind), _) => run_sweep(&MemoSensor::new(*kind, args.table)?, &args),
         (None, Some(path)) => {
-            let def = crate::rig::sensor_file::SensorDef::read(path)
-                .map_err(|e| format!("error: {e}"))?;
+            let def = crate::rig::sensor_file::SensorDef::read(path)?;
             let sensor = FileSensor::new(
                 def,
                 path.display().to_string(),
@@ -71,11 +71,11 @@ pub fn sweep(args: SweepArgs) -> Result<(), String> {
             )?;
             run_sweep(&sensor, &args)
         }
-        (None, None) => Err("error: give --sensor NAME or --sensor-file FILE".into()),
+        (None, None) => Err("give --sensor NAME or --sensor-file FILE".into()),
     }
 }
 
-fn run_sweep(sensor: &dyn SweepSensor, args: &SweepArgs) -> Result<(), String> {
+fn run_sweep(sensor: &dyn SweepSensor, args: &SweepArgs) -> CliResult {
     let frequencies_hz = match &args.table_hz {
         Some(text) => crate::sweep::parse_frequencies(text)?,
         None => crate::sweep::default_frequencies(),

@@ -1,5 +1,6 @@
 //! `magic simulate` and `magic armfit`: make a trial folder, fit its arm speed.
 
+use super::error::CliResult;
 use crate::rig::{self, SensorDef, SensorTrialSpec, TableKind};
 use clap::Args;
 use std::path::PathBuf;
@@ -70,24 +71,18 @@ pub struct SimulateArgs {
 /// The longest --static trial, s (a day: 259 200 rig samples).
 const MAX_STATIC_S: f64 = 86_400.0;
 
-pub fn simulate(args: SimulateArgs) -> Result<(), String> {
+pub fn simulate(args: SimulateArgs) -> CliResult {
     let (sensor, sensor_file) = match (&args.sensor, &args.sensor_file) {
-        (_, Some(path)) => (
-            SensorDef::read(path).map_err(|e| format!("error: {e}"))?,
-            Some(path.display().to_string()),
-        ),
-        (Some(name), None) => (
-            SensorDef::shipped(name).map_err(|e| format!("error: {e}"))?,
-            None,
-        ),
-        (None, None) => return Err("error: give --sensor NAME or --sensor-file FILE".into()),
+        (_, Some(path)) => (SensorDef::read(path)?, Some(path.display().to_string())),
+        (Some(name), None) => (SensorDef::shipped(name)?, None),
+        (None, None) => return Err("give --sensor NAME or --sensor-file FILE".into()),
     };
     let spec = if args.static_rig {
         let duration = args.duration_s.unwrap_or(0.0);
         if !(duration.is_finite() && (16.0 / 3.0..=MAX_STATIC_S).contains(&duration)) {
             return Err(format!(
-                "error: --duration-s {duration} must lie in 5.34..={MAX_STATIC_S} s (at least 16 samples at 3 Hz)"
-            ));
+                "--duration-s {duration} must lie in 5.34..={MAX_STATIC_S} s (at least 16 samples at 3 Hz)"
+            ).into());
         }
         SensorTrialSpec {
             sensor_file,
@@ -113,8 +108,7 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
     let budget =
         crate::budget::Budget::unlimited().with_max_bytes(args.max_memory.saturating_mul(1 << 20));
     let summary = rig::engine::run_within(&spec, &budget)
-        .and_then(|trial| trial.write(&args.out, args.overwrite))
-        .map_err(|e| format!("error: {e}"))?;
+        .and_then(|trial| trial.write(&args.out, args.overwrite))?;
     println!(
         "wrote {} ({} points): {}",
         summary.dir.display(),
@@ -131,7 +125,7 @@ pub fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 /// `magic sensors`: the shipped sensor files.
-pub fn sensors() -> Result<(), String> {
+pub fn sensors() -> CliResult {
     println!("{:<9} {:<24} description", "sensor", "channels");
     for (name, _) in rig::sensor_file::SHIPPED {
         let def = SensorDef::shipped(name)?;
@@ -177,11 +171,10 @@ pub struct ArmfitArgs {
     pub max_memory: u64,
 }
 
-pub fn armfit(args: ArmfitArgs) -> Result<(), String> {
+pub fn armfit(args: ArmfitArgs) -> CliResult {
     let budget =
         crate::budget::Budget::unlimited().with_max_bytes(args.max_memory.saturating_mul(1 << 20));
-    let report = crate::armfit::armfit_folder_within(&args.dir, &budget)
-        .map_err(|e| format!("error: {e}"))?;
+    let report = crate::armfit::armfit_folder_within(&args.dir, &budget)?;
     println!("{report}");
     println!(
         "wrote acoeff, bcoeff, freq and align in {}",

@@ -158,6 +158,35 @@ impl Sandbox {
     }
 }
 
+/// Why a file or folder named on the command line may not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputPathError {
+    #[error("{flag} '{shown}' names a folder; give a file name")]
+    NamesFolder { flag: String, shown: String },
+    #[error("{flag} '{shown}' is a symbolic link; magic does not write through links")]
+    Link { flag: String, shown: String },
+    #[error("{flag} '{shown}' is a folder; give a file name")]
+    IsFolder { flag: String, shown: String },
+    #[error("{flag} '{shown}' lies inside '{}', a folder magic reads from; outputs never go there (choose a file under --out, or use --allow-any-path)", root.display())]
+    InsideReadFolder {
+        flag: String,
+        shown: String,
+        root: PathBuf,
+    },
+    #[error("{flag}: cannot create '{}': {source}", parent.display())]
+    CannotCreate {
+        flag: String,
+        parent: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("the output folder '{}' {} the data folder '{}'; scripts would be able to write over the recordings: give --out a folder of its own (or --allow-any-path)", out.display(), if *same { "is" } else { "contains" }, data.display())]
+    OutOverData {
+        out: PathBuf,
+        data: PathBuf,
+        same: bool,
+    },
+}
+
 /// Checks an output file named on the command line (`--dump-csv`, a
 /// journal, a summary): it may not lie in the data folder or a macro folder
 /// (it would replace a recording or a macro), nor be a link or a folder.
@@ -168,23 +197,18 @@ pub fn check_cli_output(
     path: &Path,
     protected: &[PathBuf],
     allow_any: bool,
-) -> Result<(), String> {
+) -> Result<(), OutputPathError> {
+    let flag = flag.to_string();
     let shown = path.display().to_string().escape_debug().to_string();
     if path.as_os_str().is_empty() || path.to_string_lossy().ends_with('/') {
-        return Err(format!(
-            "error: {flag} '{shown}' names a folder; give a file name"
-        ));
+        return Err(OutputPathError::NamesFolder { flag, shown });
     }
     if let Ok(meta) = std::fs::symlink_metadata(path) {
         if meta.file_type().is_symlink() {
-            return Err(format!(
-                "error: {flag} '{shown}' is a symbolic link; magic does not write through links"
-            ));
+            return Err(OutputPathError::Link { flag, shown });
         }
         if meta.is_dir() {
-            return Err(format!(
-                "error: {flag} '{shown}' is a folder; give a file name"
-            ));
+            return Err(OutputPathError::IsFolder { flag, shown });
         }
     }
     if !allow_any {
@@ -192,16 +216,20 @@ pub fn check_cli_output(
         for root in protected {
             let root_real = resolve_lenient(root);
             if target.starts_with(&root_real) {
-                return Err(format!(
-                    "error: {flag} '{shown}' lies inside '{}', a folder magic reads from; outputs never go there (choose a file under --out, or use --allow-any-path)",
-                    root.display()
-                ));
+                return Err(OutputPathError::InsideReadFolder {
+                    flag,
+                    shown,
+                    root: root.clone(),
+                });
             }
         }
     }
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent)
-            .map_err(|e| format!("error: {flag}: cannot create '{}': {e}", parent.display()))?;
+        std::fs::create_dir_all(parent).map_err(|source| OutputPathError::CannotCreate {
+            flag,
+            parent: parent.to_path_buf(),
+            source,
+        })?;
     }
     Ok(())
 }
@@ -232,16 +260,15 @@ pub fn resolve_lenient(path: &Path) -> PathBuf {
 /// Refuses an output folder through which a script could write over the
 /// recordings: the data folder itself, or a folder that contains it. (A new
 /// folder inside the data folder is allowed: it reaches no recording.)
-pub fn check_out_dir(data_dir: &Path, out_dir: &Path) -> Result<(), String> {
+pub fn check_out_dir(data_dir: &Path, out_dir: &Path) -> Result<(), OutputPathError> {
     let data = resolve_lenient(data_dir);
     let out = resolve_lenient(out_dir);
     if data.starts_with(&out) {
-        return Err(format!(
-            "error: the output folder '{}' {} the data folder '{}'; scripts would be able to write over the recordings: give --out a folder of its own (or --allow-any-path)",
-            out_dir.display(),
-            if data == out { "is" } else { "contains" },
-            data_dir.display()
-        ));
+        return Err(OutputPathError::OutOverData {
+            out: out_dir.to_path_buf(),
+            data: data_dir.to_path_buf(),
+            same: data == out,
+        });
     }
     Ok(())
 }
