@@ -421,3 +421,54 @@ fn a_user_macro_replacing_a_built_in_is_noted() {
         "{stderr}"
     );
 }
+
+/// Without `--seed`, the seed comes from the set-up: two set-ups get their
+/// own arm speed law (before, every default trial had seed 1's
+/// coefficients and fly-backs), the same set-up the same bytes, and a
+/// longer record of one set-up the same run.
+#[test]
+fn simulated_trials_without_a_seed_differ_by_set_up_and_repeat_exactly() {
+    let dir = temp("seed");
+    let simulate = |name: &str, table_hz: &str, points: &str| {
+        let out = dir.join(name);
+        let status = magic()
+            .args(["simulate", "--sensor", "watson", "--table", "horiz"])
+            .args([
+                "--arm-hz",
+                "0.12",
+                "--table-hz",
+                table_hz,
+                "--points",
+                points,
+            ])
+            .arg("--out")
+            .arg(&out)
+            .stdout(Stdio::null())
+            .status()
+            .expect("magic runs");
+        assert!(status.success());
+        let toml = std::fs::read_to_string(out.join("trial.toml")).unwrap();
+        let line = |key: &str| {
+            toml.lines()
+                .find(|l| l.starts_with(key))
+                .unwrap_or_else(|| panic!("no {key} in trial.toml"))
+                .to_string()
+        };
+        (line("seed = "), line("a = "), common::snapshot(&out))
+    };
+    let (seed_a, arm_a, files_a) = simulate("a", "0.17", "256");
+    let (seed_b, arm_b, _) = simulate("b", "0.13", "256");
+    let (seed_c, arm_c, files_c) = simulate("c", "0.17", "256");
+    let (seed_d, arm_d, _) = simulate("d", "0.17", "512");
+    assert_ne!(seed_a, seed_b, "two set-ups, one seed");
+    assert_ne!(arm_a, arm_b, "two set-ups, one arm speed law");
+    assert_eq!((&seed_a, &arm_a), (&seed_c, &arm_c));
+    assert_eq!(files_a, files_c, "the same set-up gives the same files");
+    assert_eq!(
+        (&seed_a, &arm_a),
+        (&seed_d, &arm_d),
+        "a longer record is the same run"
+    );
+    assert_ne!(seed_a, "seed = 1", "the old fixed default");
+    let _ = std::fs::remove_dir_all(&dir);
+}

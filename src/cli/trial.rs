@@ -49,9 +49,11 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 2048)]
     pub points: usize,
     /// Random seed: the same seed gives byte-identical files (0 to 2^63 − 1,
-    /// which trial.toml can record).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
-    pub seed: u64,
+    /// which trial.toml can record). Without it the seed is drawn from the
+    /// set-up (sensor, table, frequencies, amplitude): the same set-up gives
+    /// the same trial, another set-up its own arm speed law and noise.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
+    pub seed: Option<u64>,
     /// Noise scale: 1 is what the memo's sensors show (and the sensor file's
     /// own noise), 0 none.
     #[arg(long, default_value_t = 1.0)]
@@ -87,7 +89,6 @@ pub fn simulate(args: SimulateArgs) -> CliResult {
         SensorTrialSpec {
             sensor_file,
             amplitude_deg: args.amplitude,
-            seed: args.seed,
             noise_scale: args.noise,
             ..SensorTrialSpec::at_rest(sensor, args.table, duration)
         }
@@ -100,19 +101,28 @@ pub fn simulate(args: SimulateArgs) -> CliResult {
             sensor_file,
             amplitude_deg: args.amplitude,
             points: args.points,
-            seed: args.seed,
             noise_scale: args.noise,
             ..SensorTrialSpec::new(sensor, args.table, arm_hz, args.table_hz.unwrap_or(0.0))
         }
+    };
+    let spec = SensorTrialSpec {
+        seed: args.seed.unwrap_or_else(|| spec.setup_seed()),
+        ..spec
     };
     let budget =
         crate::budget::Budget::unlimited().with_max_bytes(args.max_memory.saturating_mul(1 << 20));
     let summary = rig::engine::run_within(&spec, &budget)
         .and_then(|trial| trial.write(&args.out, args.overwrite))?;
     println!(
-        "wrote {} ({} points): {}",
+        "wrote {} ({} points, seed {}{}): {}",
         summary.dir.display(),
         summary.points,
+        spec.seed,
+        if args.seed.is_some() {
+            ""
+        } else {
+            ", from the set-up; --seed N for another run"
+        },
         summary.files.join(", ")
     );
     if !summary.flyback_indices.is_empty() {

@@ -80,6 +80,30 @@ impl SensorTrialSpec {
         }
     }
 
+    /// The seed `magic simulate` uses when none is given: drawn from the
+    /// set-up (sensor, table, arm and table frequencies, amplitude, at rest
+    /// or not), so the same set-up gives the same files while two set-ups
+    /// get their own arm speed law, fly-backs and noise, as two runs of the
+    /// real rig did. Record length and noise level are left out: a longer
+    /// or quieter record of one set-up is the same run. FNV-1a over the
+    /// values' bytes (stable across Rust versions, unlike `DefaultHasher`),
+    /// kept to 0..=2^63-1 so trial.toml can record it.
+    pub fn setup_seed(&self) -> u64 {
+        let mut bytes = Vec::with_capacity(64);
+        bytes.extend_from_slice(self.sensor.name.as_bytes());
+        bytes.push(0);
+        bytes.extend_from_slice(self.table.name().as_bytes());
+        for x in [self.arm_hz, self.table_hz, self.amplitude_deg] {
+            // +0.0 for -0.0, so `--arm-hz -0` is the set-up `--arm-hz 0`.
+            bytes.extend_from_slice(&(x + 0.0).to_bits().to_le_bytes());
+        }
+        bytes.push(self.static_rig as u8);
+        let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        hash & (i64::MAX as u64)
+    }
+
     /// A memo sensor's trial through its shipped file.
     pub fn from_spec(spec: &TrialSpec) -> Self {
         SensorTrialSpec {
