@@ -5,6 +5,9 @@
 //! (`file:line:col`) and the frame or data file concerned, no panic or
 //! backtrace, and a data folder byte-for-byte as it was, with nothing added.
 
+mod common;
+
+use common::MAGIC;
 use std::collections::BTreeMap;
 use std::hash::Hasher;
 use std::io::Read;
@@ -70,8 +73,7 @@ struct Rig {
 
 impl Rig {
     fn new(name: &str) -> Rig {
-        let root = std::env::temp_dir().join(format!("magic-bad-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
+        let root = common::scratch_path("bad", name);
         for sub in ["data", "out", "outside", "macros"] {
             std::fs::create_dir_all(root.join(sub)).unwrap();
         }
@@ -168,7 +170,7 @@ fn magic_run(rig: &Rig, script: &Path, extra: &[&str]) -> Output {
     Command::new("sh")
         .arg("-c")
         .arg("ulimit -v 1048576 && exec \"$0\" \"$@\"")
-        .arg(env!("CARGO_BIN_EXE_magic"))
+        .arg(MAGIC)
         .arg("run")
         .arg(script)
         .arg("--data")
@@ -772,7 +774,7 @@ fn a_missing_script_or_data_folder_is_named() {
         stderr.starts_with("error: cannot read script '") && stderr.contains("nothing.rhai"),
         "{stderr}"
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_magic"))
+    let out = Command::new(MAGIC)
         .args(["run", "examples/watson.rhai", "--data"])
         .arg(rig.root.join("no-such-trial"))
         .arg("--out")

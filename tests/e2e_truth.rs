@@ -4,6 +4,8 @@
 //! delays it (the filtered channels lag by the 6-pole 1 Hz Butterworth's
 //! phase delay; point p is sample k = p - 1, t_k = k/3 s).
 
+mod common;
+
 use magic::armfit::{armfit_folder, ArmfitReport};
 use magic::dsp::butterworth::butterworth_phase_delay;
 use magic::dsp::oscillator::Oscillator;
@@ -48,12 +50,7 @@ fn unique_dir(label: &str) -> PathBuf {
     use std::sync::atomic::{AtomicUsize, Ordering};
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!(
-        "magic-e2e-truth-{label}-{}-{n}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    common::scratch_path("e2e-truth", &format!("{label}-{n}"))
 }
 
 fn run_script(dir: &Path, script: &str, plate: Option<i64>, arm_delay: Option<f64>) -> Run {

@@ -11,6 +11,8 @@
 //! - a result holding NaN or infinity is an error naming the first such
 //!   point, and the destination is left unchanged.
 
+mod common;
+
 use magic::frames::{FrameError, Workspace, MAX_FRAMES, MAX_POINTS};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -423,7 +425,7 @@ impl Drop for TempFile {
 }
 
 fn temp_file(name: &str) -> TempFile {
-    TempFile(std::env::temp_dir().join(format!("magic-props-{}-{name}", std::process::id())))
+    TempFile(common::scratch_path("props", name))
 }
 
 /// Finite floats of every magnitude, subnormals included.

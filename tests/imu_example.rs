@@ -3,6 +3,8 @@
 //! with sensor noise, a gyro bias and a clock offset), aligned by
 //! `finddelay` and compared with `accs` frame 6 by the script itself.
 
+mod common;
+
 use magic::dsp::resample::{interp, Interp};
 use magic::rig::{SensorKind, TableKind, TrialSpec};
 use magic::script::{Session, SessionOptions};
@@ -18,8 +20,7 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
 
 #[test]
 fn imu_complementary_filter_matches_accs_pitch() {
-    let root = std::env::temp_dir().join(format!("magic-imu-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let root = common::scratch_path("imu", "complementary");
     let data = root.join("trial");
     let mut spec = TrialSpec::new(SensorKind::Schacc, TableKind::Vert, 0.12, 0.17);
     spec.points = 1024;

@@ -1,11 +1,12 @@
 //! `magic repl` driven through its standard input, as a user's pipe would.
 
-use magic::rig::{SensorKind, TableKind, TrialSpec};
+mod common;
+
+use common::MAGIC;
+use magic::rig::{SensorKind, TableKind};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
-
-const MAGIC: &str = env!("CARGO_BIN_EXE_magic");
 
 struct Fixture {
     root: PathBuf,
@@ -15,12 +16,9 @@ struct Fixture {
 }
 
 fn fixture(name: &str) -> Fixture {
-    let root = std::env::temp_dir().join(format!("magic-repl-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let root = common::scratch_path("repl", name);
     let data = root.join("trial");
-    let mut spec = TrialSpec::new(SensorKind::Watson, TableKind::Horiz, 0.12, 0.17);
-    spec.points = 512;
-    magic::rig::simulate(&spec, &data, false).unwrap();
+    common::simulated_trial(&data, SensorKind::Watson, TableKind::Horiz, 512);
     Fixture {
         out: root.join("out"),
         config: root.join("config"),

@@ -10,14 +10,13 @@ use magic::rig::engine::{self, SensorTrialSpec};
 use magic::rig::simulate::run_builtin;
 use magic::rig::{SensorDef, SensorKind, TableKind, Trial, TrialSpec};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn temp_dir(name: &str) -> PathBuf {
     common::scratch_path("sensorfiles", name)
 }
 
 fn magic(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    common::magic()
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()

@@ -2,32 +2,29 @@
 //! on frames the script makes: results checked against closed forms, bad
 //! input against its error message.
 
-use magic::rig::{SensorKind, TableKind, TrialSpec};
+mod common;
+
+use magic::rig::{SensorKind, TableKind};
 use magic::script::{Session, SessionOptions};
 use std::path::PathBuf;
 
 struct Dirs {
-    root: PathBuf,
+    _root: common::Scratch,
     data: PathBuf,
     out: PathBuf,
 }
 
-impl Drop for Dirs {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.root);
-    }
-}
-
 fn trial(name: &str) -> Dirs {
-    let root = std::env::temp_dir().join(format!("magic-sigproc-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let root = common::Scratch::new("sigproc", name);
     let data = root.join("trial");
-    let mut spec = TrialSpec::new(SensorKind::Watson, TableKind::Horiz, 0.12, 0.17);
-    spec.points = 600;
-    magic::rig::simulate(&spec, &data, false).unwrap();
+    common::simulated_trial(&data, SensorKind::Watson, TableKind::Horiz, 600);
     let out = root.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    Dirs { root, data, out }
+    Dirs {
+        _root: root,
+        data,
+        out,
+    }
 }
 
 fn session(d: &Dirs) -> Session {

@@ -5,7 +5,7 @@
 use super::*;
 
 fn magic() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_magic"))
+    common::magic()
 }
 
 /// Runs `magic ARGS` under the suite's 1 GiB address-space limit.
@@ -13,7 +13,7 @@ fn magic_limited(args: &[&std::ffi::OsStr]) -> Output {
     Command::new("sh")
         .arg("-c")
         .arg("ulimit -v 1048576 && exec \"$0\" \"$@\"")
-        .arg(env!("CARGO_BIN_EXE_magic"))
+        .arg(MAGIC)
         .args(args)
         .stdin(Stdio::null())
         .output()
@@ -345,7 +345,7 @@ fn writing_the_whole_workspace_streams() {
     let r = Command::new("sh")
         .arg("-c")
         .arg("ulimit -v 262144 && exec \"$0\" \"$@\"")
-        .arg(env!("CARGO_BIN_EXE_magic"))
+        .arg(MAGIC)
         .arg("run")
         .arg(&script)
         .arg("--data")
@@ -523,7 +523,7 @@ fn a_closed_stdout_ends_quietly() {
     let r = Command::new("sh")
         .arg("-c")
         .arg("\"$0\" run \"$1\" --data \"$2\" --out \"$3\" | head -c 10 >/dev/null")
-        .arg(env!("CARGO_BIN_EXE_magic"))
+        .arg(MAGIC)
         .arg(&script)
         .arg(rig.data())
         .arg(rig.root.join("out"))
@@ -664,7 +664,7 @@ fn a_print_flood_is_stopped() {
         "let s = \"x\";\ns.pad(100000, 'y');\nloop { print(s); }\n",
     )
     .unwrap();
-    let r = Command::new(env!("CARGO_BIN_EXE_magic"))
+    let r = Command::new(MAGIC)
         .arg("run")
         .arg(&script)
         .arg("--data")

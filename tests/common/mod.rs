@@ -46,3 +46,38 @@ pub fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     }
     files
 }
+
+/// A scratch folder removed when dropped (a passing test leaves nothing).
+pub struct Scratch(pub PathBuf);
+
+impl Scratch {
+    /// [`scratch_dir`], removed on drop.
+    pub fn new(suite: &str, name: &str) -> Scratch {
+        Scratch(scratch_dir(suite, name))
+    }
+
+    pub fn join(&self, part: &str) -> PathBuf {
+        self.0.join(part)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A simulated trial of the built-in twin written to `dir` (seed 1, the
+/// library default), for suites that need a real trial folder.
+pub fn simulated_trial(
+    dir: &Path,
+    sensor: magic::rig::SensorKind,
+    table: magic::rig::TableKind,
+    points: usize,
+) {
+    let spec = magic::rig::TrialSpec {
+        points,
+        ..magic::rig::TrialSpec::new(sensor, table, 0.12, 0.17)
+    };
+    magic::rig::simulate(&spec, dir, false).unwrap();
+}
