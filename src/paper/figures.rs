@@ -9,11 +9,6 @@ use crate::rig::TableKind;
 use crate::script::G;
 use std::collections::BTreeMap;
 
-/// The memo's figure numbers this module draws (6 and 18 are photographs/diagrams).
-pub const FIGURE_NUMBERS: [u32; 24] = [
-    5, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30,
-];
-
 /// Where every time plot starts, seconds: past the Butterworth's start-up.
 pub const WINDOW_START_S: f64 = 60.0;
 /// The shortest time window shown, seconds: the memo's time plots span about 100 s.
@@ -609,35 +604,161 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
     spec
 }
 
+/// How a figure is built: its number, the trial it shows (`t`), and all
+/// the trials (for the figures that also need another's numbers).
+pub type BuildFigure =
+    fn(u32, &TrialResult, &BTreeMap<&'static str, TrialResult>) -> Result<FigureSpec, String>;
+
+/// One of the memo's data figures: adding a figure is one row of [`FIGURES`]
+/// and, unless an existing builder fits, its builder below.
+pub struct FigureDef {
+    pub number: u32,
+    /// Trial keys it is drawn from (the first is the one it shows).
+    pub trials: &'static [&'static str],
+    pub build: BuildFigure,
+}
+
+/// Every figure `magic paper` draws, in order (6 and 18 are a photograph
+/// and a diagram).
+pub const FIGURES: [FigureDef; 24] = [
+    FigureDef {
+        number: 5,
+        trials: &["gyro_h"],
+        build: figure_05,
+    },
+    FigureDef {
+        number: 7,
+        trials: &["gyro_h"],
+        build: figure_07,
+    },
+    FigureDef {
+        number: 8,
+        trials: &["gyro_h"],
+        build: figure_08,
+    },
+    FigureDef {
+        number: 9,
+        trials: &["gyro_h"],
+        build: figure_09,
+    },
+    FigureDef {
+        number: 10,
+        trials: &["gyro_h"],
+        build: figure_10,
+    },
+    FigureDef {
+        number: 11,
+        trials: &["gyro_h"],
+        build: figure_11,
+    },
+    FigureDef {
+        number: 12,
+        trials: &["gyro_h"],
+        build: figure_12,
+    },
+    FigureDef {
+        number: 13,
+        trials: &["gyro_v"],
+        build: figure_13,
+    },
+    FigureDef {
+        number: 14,
+        trials: &["gyro_v"],
+        build: figure_14,
+    },
+    FigureDef {
+        number: 15,
+        trials: &["gyro_v"],
+        build: figure_15,
+    },
+    FigureDef {
+        number: 16,
+        trials: &["gyro_v"],
+        build: figure_16,
+    },
+    FigureDef {
+        number: 17,
+        trials: &["gyro_v"],
+        build: figure_17,
+    },
+    FigureDef {
+        number: 19,
+        trials: &["watson_h"],
+        build: figure_19_21,
+    },
+    FigureDef {
+        number: 20,
+        trials: &["watson_h"],
+        build: figure_20,
+    },
+    FigureDef {
+        number: 21,
+        trials: &["watson_v"],
+        build: figure_19_21,
+    },
+    FigureDef {
+        number: 22,
+        trials: &["humino_012"],
+        build: figure_22_23,
+    },
+    FigureDef {
+        number: 23,
+        trials: &["humino_030"],
+        build: figure_22_23,
+    },
+    FigureDef {
+        number: 24,
+        trials: &["schinc_011"],
+        build: figure_24_25_26,
+    },
+    FigureDef {
+        number: 25,
+        trials: &["schinc_021"],
+        build: figure_24_25_26,
+    },
+    FigureDef {
+        number: 26,
+        trials: &["schinc_031"],
+        build: figure_24_25_26,
+    },
+    FigureDef {
+        number: 27,
+        trials: &["schacc_h_031"],
+        build: figure_27_28,
+    },
+    FigureDef {
+        number: 28,
+        trials: &["schacc_h_020"],
+        build: figure_27_28,
+    },
+    FigureDef {
+        number: 29,
+        trials: &["schacc_v_032"],
+        build: figure_29_30,
+    },
+    FigureDef {
+        number: 30,
+        trials: &["schacc_v_020"],
+        build: figure_29_30,
+    },
+];
+
 /// The trials each figure is drawn from (what [`build_figure`] needs).
 pub fn figure_trials(number: u32) -> Result<&'static [&'static str], String> {
-    Ok(match number {
-        5 | 7..=12 => &["gyro_h"],
-        13..=17 => &["gyro_v"],
-        19 | 20 => &["watson_h"],
-        21 => &["watson_v"],
-        22 => &["humino_012"],
-        23 => &["humino_030"],
-        24 => &["schinc_011"],
-        25 => &["schinc_021"],
-        26 => &["schinc_031"],
-        27 => &["schacc_h_031"],
-        28 => &["schacc_h_020"],
-        29 => &["schacc_v_032"],
-        30 => &["schacc_v_020"],
-        _ => {
-            return Err(format!(
-                "paper: Figure {number} is not one of the memo's data plots (5, 7-17, 19-30)"
-            ))
-        }
+    figure_def(number).map(|d| d.trials)
+}
+
+fn figure_def(number: u32) -> Result<&'static FigureDef, String> {
+    FIGURES.iter().find(|d| d.number == number).ok_or_else(|| {
+        format!("paper: Figure {number} is not one of the memo's data plots (5, 7-17, 19-30)")
     })
 }
 
 /// Builds every figure's data, in figure order.
 pub fn build_all(trials: &BTreeMap<&'static str, TrialResult>) -> Result<Vec<FigureSpec>, String> {
-    FIGURE_NUMBERS
+    FIGURES
         .iter()
-        .map(|&n| build_figure(n, trials))
+        .map(|d| build_figure(d.number, trials))
         .collect()
 }
 
@@ -646,283 +767,424 @@ pub fn build_figure(
     number: u32,
     trials: &BTreeMap<&'static str, TrialResult>,
 ) -> Result<FigureSpec, String> {
-    let key = figure_trials(number)?[0];
-    let t = get(trials, key)?;
-    Ok(match number {
-        // Figure 5: spectrum of the table-angle channel.
-        5 => {
-            let s = spectrum_of(t, 2)?;
-            let peaks = named_peaks(&s, t);
-            let (f, p) = psd_series(&s, 1.0);
-            let mut spec = FigureSpec {
-                number,
-                trials: vec![t.def.key],
-                figure: Figure::new("Figure 5")
-                    .x_label("Frequency (Hz)")
-                    .y_label("PSD (°²/Hz)")
-                    .log_y()
-                    .with_series(Series::line("table angle φ (frame 2)", f, p))
-                    .caption(format!(
-                        "Power spectrum of the table-angle channel, frame 2, over the whole record (one-sided; Welch average of three half-overlapping 1024-sample Hann segments). Peaks found within three decades of the largest: {}; the table drive was set to {:.4} Hz. {}",
-                        peaks_note(&peaks),
-                        t.def.table_hz,
-                        conditions(t)
-                    )),
-            };
-            label_peaks(&mut spec.figure, &peaks, |_| 1.0);
-            spec
-        }
-        7 => compare(
+    let def = figure_def(number)?;
+    let t = get(trials, def.trials[0])?;
+    (def.build)(number, t, trials)
+}
+
+/// Figure 5: spectrum of the table-angle channel.
+fn figure_05(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let s = spectrum_of(t, 2)?;
+        let peaks = named_peaks(&s, t);
+        let (f, p) = psd_series(&s, 1.0);
+        let mut spec = FigureSpec {
             number,
-            t,
-            56,
-            30,
-            "Vertical specific force, gyro-stabilised package on the yawing table",
-            "Vertical specific force (m/s²)",
-        ),
-        8 => compare(
+            trials: vec![t.def.key],
+            figure: Figure::new("Figure 5")
+                .x_label("Frequency (Hz)")
+                .y_label("PSD (°²/Hz)")
+                .log_y()
+                .with_series(Series::line("table angle φ (frame 2)", f, p))
+                .caption(format!(
+                    "Power spectrum of the table-angle channel, frame 2, over the whole record (one-sided; Welch average of three half-overlapping 1024-sample Hann segments). Peaks found within three decades of the largest: {}; the table drive was set to {:.4} Hz. {}",
+                    peaks_note(&peaks),
+                    t.def.table_hz,
+                    conditions(t)
+                )),
+        };
+        label_peaks(&mut spec.figure, &peaks, |_| 1.0);
+        spec
+    })
+}
+
+/// Figure 7: Vertical specific force, gyro-stabilised package on the yawing table; measured frame 56 over calculated frame 30.
+fn figure_07(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        56,
+        30,
+        "Vertical specific force, gyro-stabilised package on the yawing table",
+        "Vertical specific force (m/s²)",
+    ))
+}
+
+/// Figure 8: Fore-aft acceleration, gyro package, yawing table; measured frame 53 over calculated frame 27.
+fn figure_08(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        53,
+        27,
+        "Fore-aft acceleration, gyro package, yawing table",
+        "Fore-aft acceleration (m/s²)",
+    ))
+}
+
+/// Figure 9: Lateral acceleration, gyro package, yawing table; measured frame 54 over calculated frame 26.
+fn figure_09(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        54,
+        26,
+        "Lateral acceleration, gyro package, yawing table",
+        "Lateral acceleration (m/s²)",
+    ))
+}
+
+/// Figure 10: spectrum of lateral acceleration.
+fn figure_10(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let sm = spectrum_of(t, 54)?;
+        let peaks = named_peaks(&sm, t);
+        let sc = spectrum_of(t, 26)?;
+        let (fm, pm) = psd_series(&sm, 1.0);
+        let (fc, pc) = psd_series(&sc, 1.0);
+        let mut spec = FigureSpec {
             number,
-            t,
-            53,
-            27,
-            "Fore-aft acceleration, gyro package, yawing table",
-            "Fore-aft acceleration (m/s²)",
-        ),
-        9 => compare(
-            number,
-            t,
-            54,
-            26,
-            "Lateral acceleration, gyro package, yawing table",
-            "Lateral acceleration (m/s²)",
-        ),
-        // Figure 10: spectrum of lateral acceleration.
-        10 => {
-            let sm = spectrum_of(t, 54)?;
-            let peaks = named_peaks(&sm, t);
-            let sc = spectrum_of(t, 26)?;
-            let (fm, pm) = psd_series(&sm, 1.0);
-            let (fc, pc) = psd_series(&sc, 1.0);
-            let mut spec = FigureSpec {
-                number,
-                trials: vec![t.def.key],
-                figure: Figure::new("Figure 10")
-                    .x_label("Frequency (Hz)")
-                    .y_label("PSD ((m/s²)²/Hz)")
-                    .log_y()
-                    // Calculated first, so the measured is drawn over it.
-                    .with_series(Series::dashed("calculated lateral (frame 26)", fc, pc).with_color(GREY))
-                    .with_series(Series::line("measured lateral (frame 54)", fm, pm))
-                    .caption(format!(
-                        "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of lateral acceleration, gyro package on the yawing table, measured (solid, frame 54, drawn over) and calculated (dashed, frame 26). Peaks found on the measured spectrum within three decades of the largest, named by the arm frequency ω = {:.4} Hz (armfit) and the table frequency ν = {:.4} Hz (spectrum of frame 2): {}. The memo: \"almost entirely the sum and difference frequencies, plus contributions from the primary frequencies due to the lesser terms\". {}",
-                        arm_hz_measured(t),
-                        table_hz_measured(t),
-                        peaks_note(&peaks),
-                        conditions(t)
-                    )),
-            };
-            label_peaks(&mut spec.figure, &peaks, |_| 1.0);
-            spec
-        }
-        11 => compare(
-            number,
-            t,
-            51,
-            28,
-            "Pitch, gyro package, yawing table",
-            "Pitch (°)",
-        ),
-        12 => compare(
+            trials: vec![t.def.key],
+            figure: Figure::new("Figure 10")
+                .x_label("Frequency (Hz)")
+                .y_label("PSD ((m/s²)²/Hz)")
+                .log_y()
+                // Calculated first, so the measured is drawn over it.
+                .with_series(Series::dashed("calculated lateral (frame 26)", fc, pc).with_color(GREY))
+                .with_series(Series::line("measured lateral (frame 54)", fm, pm))
+                .caption(format!(
+                    "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of lateral acceleration, gyro package on the yawing table, measured (solid, frame 54, drawn over) and calculated (dashed, frame 26). Peaks found on the measured spectrum within three decades of the largest, named by the arm frequency ω = {:.4} Hz (armfit) and the table frequency ν = {:.4} Hz (spectrum of frame 2): {}. The memo: \"almost entirely the sum and difference frequencies, plus contributions from the primary frequencies due to the lesser terms\". {}",
+                    arm_hz_measured(t),
+                    table_hz_measured(t),
+                    peaks_note(&peaks),
+                    conditions(t)
+                )),
+        };
+        label_peaks(&mut spec.figure, &peaks, |_| 1.0);
+        spec
+    })
+}
+
+/// Figure 11: Pitch, gyro package, yawing table; measured frame 51 over calculated frame 28.
+fn figure_11(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        51,
+        28,
+        "Pitch, gyro package, yawing table",
+        "Pitch (°)",
+    ))
+}
+
+/// Figure 12: Roll, gyro package, yawing table; measured frame 52 over calculated frame 29.
+fn figure_12(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        52,
+        29,
+        "Roll, gyro package, yawing table",
+        "Roll (°)",
+    ))
+}
+
+/// Figure 13: Vertical specific force, gyro package on the pitching table; measured frame 56 over calculated frame 30.
+fn figure_13(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        56,
+        30,
+        "Vertical specific force, gyro package on the pitching table",
+        "Vertical specific force (m/s²)",
+    ))
+}
+
+/// Figure 14: Fore-aft acceleration, gyro package, pitching table; measured frame 53 over calculated frame 34.
+fn figure_14(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        53,
+        34,
+        "Fore-aft acceleration, gyro package, pitching table",
+        "Fore-aft acceleration (m/s²)",
+    ))
+}
+
+/// Figure 15: Pitch, gyro package, pitching table (calculated: φ + γ); measured frame 51 over calculated frame 6.
+fn figure_15(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        51,
+        6,
+        "Pitch, gyro package, pitching table (calculated: φ + γ)",
+        "Pitch (°)",
+    ))
+}
+
+/// Figure 16: roll of the gyro package on the pitching table against β/cos(φ+γ).
+fn figure_16(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let mut spec = compare(
             number,
             t,
             52,
-            29,
-            "Roll, gyro package, yawing table",
+            47,
+            "Roll, gyro package, pitching table (calculated: the incidental roll β through the pitch, β / cos(φ + γ), frame 47 = 17 / 7)",
             "Roll (°)",
-        ),
-        13 => compare(
+        );
+        let residual: Vec<f64> = t
+            .require(52)?
+            .iter()
+            .zip(t.require(47)?)
+            .map(|(m, c)| m - c)
+            .collect();
+        let (_, slope, rest) = line_fit(t.require(2)?, &residual);
+        let (_, _, all) = line_fit(&vec![0.0; residual.len()], &residual);
+        spec.figure.caption.push_str(&format!(
+            " Over the whole record measured − calculated has standard deviation {all:.3}°; regressed on the table pitch φ (frame 2) it follows {slope:.4}·φ, a {:.2} % pitch-to-roll coupling (the memo supposes 1 %, Fig. 17), and what is left has rms {rest:.3}°.",
+            slope.abs() * 100.0
+        ));
+        spec
+    })
+}
+
+/// Figure 17: lateral acceleration on the pitching table, with the 1 % pitch coupling.
+fn figure_17(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let mut f17 = compare(
             number,
             t,
-            56,
-            30,
-            "Vertical specific force, gyro package on the pitching table",
-            "Vertical specific force (m/s²)",
-        ),
-        14 => compare(
+            54,
+            35,
+            "Lateral acceleration, gyro package, pitching table",
+            "Lateral acceleration (m/s²)",
+        );
+        let (x46, y46) = win(t, 46);
+        f17.figure
+            .push_series(Series::dashed("φ/585 (frame 46)", x46, y46).with_color(GREY));
+        let (_, lateral_slope, lateral_rest) = line_fit(t.require(46)?, t.require(54)?);
+        let coupling = crate::memo::sensors::GYRO_PITCH_TO_ROLL;
+        let divisor = 1.0 / (G * coupling * std::f64::consts::PI / 180.0);
+        f17.figure.caption.push_str(&format!(" Dashed: φ/585 (frame 46), the memo's pitch-coupling overlay, in m/s² with the table pitch φ in degrees: {:.0} % of pitch appearing as roll tilts g into lateral by g·{coupling}·φ·π/180 = φ/{divisor:.0} m/s² (g is inside the 585). Regressed on φ/585 over the whole record, the measured lateral (frame 54) has slope {lateral_slope:.3} (the lateral follows φ/{:.0}) and a residual rms of {lateral_rest:.4} m/s².", coupling * 100.0, 585.0 / lateral_slope));
+        f17
+    })
+}
+
+/// Figures 19 and 21: the Watson rate sensor, rate above and the
+/// accelerations below (stacked panels).
+fn figure_19_21(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let (accel, accel_name) = if number == 19 {
+            (27i64, "fore-aft (27)")
+        } else {
+            (34, "fore-aft (34)")
+        };
+        let factor = WATSON_MEMO_SCALE_DEG_S_PER_V / WATSON_MAKER_SCALE_DEG_S_PER_V;
+        let measured = win_map(t, 51, |v| v * factor);
+        let mut spec = compare_xy(
             number,
             t,
-            53,
-            34,
-            "Fore-aft acceleration, gyro package, pitching table",
-            "Fore-aft acceleration (m/s²)",
-        ),
-        15 => compare(
+            (
+                measured,
+                &format!("frame 51 × {WATSON_MEMO_SCALE_DEG_S_PER_V}/{WATSON_MAKER_SCALE_DEG_S_PER_V}"),
+            ),
+            (win(t, 9), "frame 9"),
+            &format!(
+                "Watson angular rate at the memo's {WATSON_MEMO_SCALE_DEG_S_PER_V} °/s/V (the example script reads it at the maker's {WATSON_MAKER_SCALE_DEG_S_PER_V} °/s/V; its regression on this trial finds {}) against the rate from the table encoder",
+                t.summary
+                    .iter()
+                    .find(|(k, _)| k == "scale_deg_s_per_v")
+                    .map_or("no scale".to_string(), |(_, v)| format!("{v:.3} °/s/V"))
+            ),
+            "Rate (°/s)",
+        );
+        let (xv, yv) = win_map(t, 30, |v| v - G);
+        let (xa, ya) = win(t, accel);
+        // The accelerations in a panel of their own under the rate,
+        // sharing its time axis (the memo's double axis is hard to read).
+        let fig = &mut spec.figure;
+        fig.select_panel(1);
+        fig.set_y_label("Acceleration (m/s²)".into());
+        fig.push_series(Series::dashed("vertical − g (30 − g)", xv, yv).with_color(GREY));
+        fig.push_series(Series::dashed(accel_name, xa, ya));
+        fig.caption.push_str(&format!(
+            " Lower panel, dashed: the accelerations the sensor sees, vertical specific force less g (frame 30 − g) and fore-aft (frame {accel}); the rate does not follow them."
+        ));
+        spec
+    })
+}
+
+/// Figure 20: spectrum of the Watson rate, ×1000 below 0.132 Hz (the memo's boundary).
+fn figure_20(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        // Peaks are found on the rate spectrum as measured (unmagnified).
+        let rate = spectrum_of(t, 51)?;
+        let rate_peaks = named_peaks(&rate, t);
+        let sr = rate
+            .scaled_below(0.132, 1000.0)
+            .map_err(|e| format!("paper: Figure 20: {e}"))?;
+        let sa = spectrum_of(t, 27)?;
+        let (fr, pr) = psd_series(&sr, 1.0);
+        let (fa, pa) = psd_series(&sa, 1.0);
+        // The ×1000 boundary, from the rate spectrum's top to 12 decades
+        // under it, past the foot of the log axis (clipping trims it).
+        let top = pr.iter().fold(0.0f64, |m, v| m.max(*v));
+        let boundary = Series::dashed(
+            "0.132 Hz: rate ×1000 below",
+            vec![0.132, 0.132],
+            vec![top, top * 1e-12],
+        )
+        .with_color(GREY);
+        let mut spec = FigureSpec {
+            number,
+            trials: vec![t.def.key],
+            figure: Figure::new("Figure 20")
+                .x_label("Frequency (Hz)")
+                .y_label("Rate PSD ((°/s)²/Hz)")
+                .y_right_label("Acceleration PSD ((m/s²)²/Hz)")
+                .log_y()
+                .log_y_right()
+                .with_series(boundary)
+                .with_series(Series::line("measured rate (51), ×1000 below 0.132 Hz", fr, pr))
+                .with_series(Series::dashed("fore-aft acceleration (27)", fa, pa).on_right())
+                .caption(format!(
+                    "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo, the boundary a grey dashed vertical line, so that any response at the arm frequency ω = {:.4} Hz would show) and of the fore-aft acceleration (dashed, right scale). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. Compare the rate's level near ω (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
+                    arm_hz_measured(t),
+                    peaks_note(&rate_peaks),
+                    peaks_note(&named_peaks(&sa, t)),
+                    conditions(t)
+                )),
+        };
+        // Named where drawn: the rate is magnified below the boundary.
+        let magnified = |f: f64| if f < 0.132 { 1000.0 } else { 1.0 };
+        label_peaks(&mut spec.figure, &rate_peaks, magnified);
+        spec
+    })
+}
+
+/// Figures 22 and 23: the Humphrey inclinometer against the expected reading.
+fn figure_22_23(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(inclinometer(number, t, "Humphrey inclinometer", None))
+}
+
+/// Figures 24-26: the Schaevitz inclinometer, with its Eq. 13 delay bar.
+fn figure_24_25_26(
+    number: u32,
+    t: &TrialResult,
+    trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let row = schaevitz_row(trials, t.def.key)?;
+        inclinometer(
             number,
             t,
-            51,
-            6,
-            "Pitch, gyro package, pitching table (calculated: φ + γ)",
-            "Pitch (°)",
-        ),
-        16 => {
-            let mut spec = compare(
-                number,
-                t,
-                52,
-                47,
-                "Roll, gyro package, pitching table (calculated: the incidental roll β through the pitch, β / cos(φ + γ), frame 47 = 17 / 7)",
-                "Roll (°)",
-            );
-            let residual: Vec<f64> = t
-                .require(52)?
-                .iter()
-                .zip(t.require(47)?)
-                .map(|(m, c)| m - c)
-                .collect();
-            let (_, slope, rest) = line_fit(t.require(2)?, &residual);
-            let (_, _, all) = line_fit(&vec![0.0; residual.len()], &residual);
-            spec.figure.caption.push_str(&format!(
-                " Over the whole record measured − calculated has standard deviation {all:.3}°; regressed on the table pitch φ (frame 2) it follows {slope:.4}·φ, a {:.2} % pitch-to-roll coupling (the memo supposes 1 %, Fig. 17), and what is left has rms {rest:.3}°.",
-                slope.abs() * 100.0
-            ));
-            spec
-        }
-        17 => {
-            let mut f17 = compare(
-                number,
-                t,
-                54,
-                35,
-                "Lateral acceleration, gyro package, pitching table",
-                "Lateral acceleration (m/s²)",
-            );
-            let (x46, y46) = win(t, 46);
-            f17.figure
-                .push_series(Series::dashed("φ/585 (frame 46)", x46, y46).with_color(GREY));
-            let (_, lateral_slope, lateral_rest) = line_fit(t.require(46)?, t.require(54)?);
-            let coupling = crate::memo::sensors::GYRO_PITCH_TO_ROLL;
-            let divisor = 1.0 / (G * coupling * std::f64::consts::PI / 180.0);
-            f17.figure.caption.push_str(&format!(" Dashed: φ/585 (frame 46), the memo's pitch-coupling overlay, in m/s² with the table pitch φ in degrees: {:.0} % of pitch appearing as roll tilts g into lateral by g·{coupling}·φ·π/180 = φ/{divisor:.0} m/s² (g is inside the 585). Regressed on φ/585 over the whole record, the measured lateral (frame 54) has slope {lateral_slope:.3} (the lateral follows φ/{:.0}) and a residual rms of {lateral_rest:.4} m/s².", coupling * 100.0, 585.0 / lateral_slope));
-            f17
-        }
-        // Figures 19 and 21: the Watson rate sensor, accelerations on the right.
-        19 | 21 => {
-            let (accel, accel_name) = if number == 19 {
-                (27i64, "fore-aft (27)")
-            } else {
-                (34, "fore-aft (34)")
-            };
-            let factor = WATSON_MEMO_SCALE_DEG_S_PER_V / WATSON_MAKER_SCALE_DEG_S_PER_V;
-            let measured = win_map(t, 51, |v| v * factor);
-            let mut spec = compare_xy(
-                number,
-                t,
-                (
-                    measured,
-                    &format!("frame 51 × {WATSON_MEMO_SCALE_DEG_S_PER_V}/{WATSON_MAKER_SCALE_DEG_S_PER_V}"),
-                ),
-                (win(t, 9), "frame 9"),
-                &format!(
-                    "Watson angular rate at the memo's {WATSON_MEMO_SCALE_DEG_S_PER_V} °/s/V (the example script reads it at the maker's {WATSON_MAKER_SCALE_DEG_S_PER_V} °/s/V; its regression on this trial finds {}) against the rate from the table encoder",
-                    t.summary
-                        .iter()
-                        .find(|(k, _)| k == "scale_deg_s_per_v")
-                        .map_or("no scale".to_string(), |(_, v)| format!("{v:.3} °/s/V"))
-                ),
-                "Rate (°/s)",
-            );
-            let (xv, yv) = win_map(t, 30, |v| v - G);
-            let (xa, ya) = win(t, accel);
-            // The accelerations in a panel of their own under the rate,
-            // sharing its time axis (the memo's double axis is hard to read).
-            let fig = &mut spec.figure;
-            fig.select_panel(1);
-            fig.set_y_label("Acceleration (m/s²)".into());
-            fig.push_series(Series::dashed("vertical − g (30 − g)", xv, yv).with_color(GREY));
-            fig.push_series(Series::dashed(accel_name, xa, ya));
-            fig.caption.push_str(&format!(
-                " Lower panel, dashed: the accelerations the sensor sees, vertical specific force less g (frame 30 − g) and fore-aft (frame {accel}); the rate does not follow them."
-            ));
-            spec
-        }
-        20 => {
-            // Peaks are found on the rate spectrum as measured (unmagnified).
-            let rate = spectrum_of(t, 51)?;
-            let rate_peaks = named_peaks(&rate, t);
-            let sr = rate
-                .scaled_below(0.132, 1000.0)
-                .map_err(|e| format!("paper: Figure 20: {e}"))?;
-            let sa = spectrum_of(t, 27)?;
-            let (fr, pr) = psd_series(&sr, 1.0);
-            let (fa, pa) = psd_series(&sa, 1.0);
-            // The ×1000 boundary, from the rate spectrum's top to 12 decades
-            // under it, past the foot of the log axis (clipping trims it).
-            let top = pr.iter().fold(0.0f64, |m, v| m.max(*v));
-            let boundary = Series::dashed(
-                "0.132 Hz: rate ×1000 below",
-                vec![0.132, 0.132],
-                vec![top, top * 1e-12],
-            )
-            .with_color(GREY);
-            let mut spec = FigureSpec {
-                number,
-                trials: vec![t.def.key],
-                figure: Figure::new("Figure 20")
-                    .x_label("Frequency (Hz)")
-                    .y_label("Rate PSD ((°/s)²/Hz)")
-                    .y_right_label("Acceleration PSD ((m/s²)²/Hz)")
-                    .log_y()
-                    .log_y_right()
-                    .with_series(boundary)
-                    .with_series(Series::line("measured rate (51), ×1000 below 0.132 Hz", fr, pr))
-                    .with_series(Series::dashed("fore-aft acceleration (27)", fa, pa).on_right())
-                    .caption(format!(
-                        "Power spectra (Welch, three half-overlapping 1024-sample Hann segments) of the Watson rate (solid, left scale, multiplied by 1000 below 0.132 Hz as in the memo, the boundary a grey dashed vertical line, so that any response at the arm frequency ω = {:.4} Hz would show) and of the fore-aft acceleration (dashed, right scale). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. Compare the rate's level near ω (magnified 1000 times) with the acceleration's peak there: the acceleration rejection. {}",
-                        arm_hz_measured(t),
-                        peaks_note(&rate_peaks),
-                        peaks_note(&named_peaks(&sa, t)),
-                        conditions(t)
-                    )),
-            };
-            // Named where drawn: the rate is magnified below the boundary.
-            let magnified = |f: f64| if f < 0.132 { 1000.0 } else { 1.0 };
-            label_peaks(&mut spec.figure, &rate_peaks, magnified);
-            spec
-        }
-        22 | 23 => inclinometer(number, t, "Humphrey inclinometer", None),
-        24..=26 => {
-            let row = schaevitz_row(trials, key)?;
-            inclinometer(
-                number,
-                t,
-                "Schaevitz inclinometer",
-                Some((row.eq13_delay_s, row.memo_delay_s)),
-            )
-        }
-        27 | 28 => compare(
-            number,
-            t,
-            51,
-            32,
-            "Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table",
-            "Fore-aft acceleration (m/s²)",
-        ),
-        29 | 30 => {
-            let mut spec = compare(number, t, 51, 36, "Schaevitz accelerometer, strapdown fore-aft acceleration on the pitching table (Eq. 15, dominated by g·φ)", "Fore-aft acceleration (m/s²)");
-            let (x, y) = win(t, 34);
-            let peak = t.frame(34).iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let omega = 2.0 * std::f64::consts::PI * t.def.arm_hz;
-            let centripetal = crate::memo::ARM_RADIUS_M * omega * omega;
-            let memo = if number == 29 { 0.7 } else { 0.4 };
-            spec.figure
-                .push_series(Series::dashed("true fore-aft (frame 34)", x, y).with_color(GREY));
-            spec.figure.caption.push_str(&format!(
-                " Dashed: the true (level-frame) fore-aft acceleration, frame 34, peak {peak:.2} m/s². The memo gives {memo} m/s² for this figure, but at the arm frequency it states ({:.3} Hz) the fore-aft amplitude is R ω0² = {centripetal:.2} m/s², so the memo's amplitude and its stated trial conditions disagree; we keep the stated conditions.",
-                t.def.arm_hz
-            ));
-            spec
-        }
-        _ => return Err(format!("paper: no builder for Figure {number}")),
+            "Schaevitz inclinometer",
+            Some((row.eq13_delay_s, row.memo_delay_s)),
+        )
+    })
+}
+
+/// Figures 27 and 28: Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table; measured frame 51 over calculated frame 32.
+fn figure_27_28(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok(compare(
+        number,
+        t,
+        51,
+        32,
+        "Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table",
+        "Fore-aft acceleration (m/s²)",
+    ))
+}
+
+/// Figures 29 and 30: the Schaevitz accelerometer on the pitching table, with
+/// the true fore-aft acceleration dashed.
+fn figure_29_30(
+    number: u32,
+    t: &TrialResult,
+    _trials: &BTreeMap<&'static str, TrialResult>,
+) -> Result<FigureSpec, String> {
+    Ok({
+        let mut spec = compare(number, t, 51, 36, "Schaevitz accelerometer, strapdown fore-aft acceleration on the pitching table (Eq. 15, dominated by g·φ)", "Fore-aft acceleration (m/s²)");
+        let (x, y) = win(t, 34);
+        let peak = t.frame(34).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let omega = 2.0 * std::f64::consts::PI * t.def.arm_hz;
+        let centripetal = crate::memo::ARM_RADIUS_M * omega * omega;
+        let memo = if number == 29 { 0.7 } else { 0.4 };
+        spec.figure
+            .push_series(Series::dashed("true fore-aft (frame 34)", x, y).with_color(GREY));
+        spec.figure.caption.push_str(&format!(
+            " Dashed: the true (level-frame) fore-aft acceleration, frame 34, peak {peak:.2} m/s². The memo gives {memo} m/s² for this figure, but at the arm frequency it states ({:.3} Hz) the fore-aft amplitude is R ω0² = {centripetal:.2} m/s², so the memo's amplitude and its stated trial conditions disagree; we keep the stated conditions.",
+            t.def.arm_hz
+        ));
+        spec
     })
 }
 

@@ -314,7 +314,7 @@ pub fn generate_with_progress(
         options.threads
     };
     let defs = trials();
-    let n_figures = figures::FIGURE_NUMBERS.len();
+    let n_figures = figures::FIGURES.len();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
