@@ -184,6 +184,15 @@ multc(9, pie / 180, 8);     // 8: d(phi)/dt (rad/s)
 multc(34, 180 / pie / g, 40);
 add(40, 6, 40);
 
+// Not in the listing: the units of the frames left, for plot labels (frames
+// 7, 10, 11, 22 and 23 are pure numbers; 41 is scratch).
+for f in [1, 2, 4, 5, 6, 16, 17, 28, 29, 39, 40] { unit(f, "°"); }
+for f in [3, 12, 13] { unit(f, "rad"); }
+unit(8, "rad/s");
+unit(9, "°/s");
+for f in [14, 15, 18, 19, 20, 21, 24, 25, 26, 27] { unit(f, "m/s²"); }
+for f in [30, 31, 32, 33, 34, 35, 36, 37, 38] { unit(f, "m/s²"); }
+
 // The derivative needs two neighbours: keep points 5 on. Point p is at p/3 s,
 // as the sensor macros label it (the listing's `setto 2 num/3` is a third of
 // a second off at the start).

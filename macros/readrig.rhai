@@ -78,6 +78,10 @@ point(1, 8);
 let a = frar(63);
 let b = frar(64);
 
+// Not in the listing: the units of the frames left, for plot labels.
+for f in [1, 2, 51, 52] { unit(f, "°"); }
+for f in [53, 54, 56] { unit(f, "m/s²"); }
+
 // Work from point 3 on: the first two arm-angle points were not delayed.
 point(3, num);
 setto(1, num / 3.0);

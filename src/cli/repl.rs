@@ -266,8 +266,13 @@ impl Repl {
             } else {
                 f.x_axis.unit
             };
+            let values_unit = f
+                .unit
+                .as_deref()
+                .map(|u| format!("  values in {u}"))
+                .unwrap_or_default();
             println!(
-                "{n:>5} {:>7} {:>12.6} {:>12.6} {:>12.6}  {}  from {} step {} {unit}",
+                "{n:>5} {:>7} {:>12.6} {:>12.6} {:>12.6}  {}  from {} step {} {unit}{values_unit}",
                 f.values.len(),
                 min,
                 max,

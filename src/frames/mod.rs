@@ -113,13 +113,17 @@ impl XAxis {
     }
 }
 
-/// One frame: its values (point `p` is `values[p - 1]`), its x axis, and
-/// the command that last wrote it (shown by the REPL's `:frames`).
+/// One frame: its values (point `p` is `values[p - 1]`), its x axis, the
+/// command that last wrote it (shown by the REPL's `:frames`), and the unit
+/// of its values if a script gave one (`unit`, for plot labels). Any
+/// command that writes the frame forgets the unit, so a label never
+/// outlives the quantity it named.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     pub values: Vec<f64>,
     pub x_axis: XAxis,
     pub written_by: &'static str,
+    pub unit: Option<Box<str>>,
 }
 
 /// A frame-engine failure. Every variant names the command and the frame,
@@ -329,6 +333,43 @@ impl Workspace {
         self.frames.get(number).and_then(|f| f.as_ref())
     }
 
+    /// Longest unit `set_unit` takes, in characters.
+    pub const MAX_UNIT_CHARS: usize = 32;
+
+    /// Names the unit of frame `number`'s values (until a command next
+    /// writes the frame). Printable text of at most [`Self::MAX_UNIT_CHARS`]
+    /// characters; "" forgets the unit.
+    pub fn set_unit(
+        &mut self,
+        command: &'static str,
+        number: i64,
+        unit: &str,
+    ) -> Result<(), FrameError> {
+        let n = frame_number(command, number)?;
+        if self.frames[n].is_none() {
+            return Err(FrameError::NeverWritten { command, frame: n });
+        }
+        let invalid = |message: String| FrameError::Invalid { command, message };
+        if unit.chars().count() > Self::MAX_UNIT_CHARS {
+            return Err(invalid(format!(
+                "a unit is at most {} characters, found {}",
+                Self::MAX_UNIT_CHARS,
+                unit.chars().count()
+            )));
+        }
+        if unit.chars().any(char::is_control) {
+            return Err(invalid("a unit is one line of printable text".into()));
+        }
+        let frame = self.frames[n].as_mut().expect("existing");
+        frame.unit = (!unit.is_empty()).then(|| unit.into());
+        Ok(())
+    }
+
+    /// The unit a script gave frame `number`'s values, if any.
+    pub fn unit(&self, number: usize) -> Option<&str> {
+        self.frame(number).and_then(|f| f.unit.as_deref())
+    }
+
     /// Numbers of all frames written so far, in order.
     pub fn written_frames(&self) -> impl Iterator<Item = usize> + '_ {
         self.frames
@@ -367,6 +408,7 @@ impl Workspace {
             values,
             x_axis: self.x_axis,
             written_by: command,
+            unit: None,
         });
         Ok(())
     }
@@ -428,6 +470,7 @@ impl Workspace {
         let frame = self.frames[dest].as_mut().expect("made");
         frame.values[range.indices()].copy_from_slice(result);
         frame.written_by = command;
+        frame.unit = None;
         Ok(())
     }
 
@@ -470,6 +513,7 @@ impl Workspace {
             values: Vec::new(),
             x_axis,
             written_by: command,
+            unit: None,
         });
         if frame.values.len() < range.last {
             frame.values.resize(range.last, 0.0);
@@ -545,6 +589,7 @@ impl Workspace {
         }
         let frame = self.frames[dest].as_mut().expect("made");
         frame.written_by = command;
+        frame.unit = None;
         if range.first == 1 && frame.values.len() == range.last {
             std::mem::swap(&mut frame.values, &mut buf);
         } else {
@@ -715,6 +760,47 @@ pub(crate) fn finite(command: &'static str, what: &'static str, value: f64) -> F
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_unit_lasts_until_the_frame_is_next_written() {
+        let mut ws = Workspace::new();
+        ws.set_frame("test", 1, vec![1.0; 6]).unwrap();
+        ws.point(1, 6).unwrap();
+        ws.set_unit("unit", 1, "m/s²").unwrap();
+        assert_eq!(ws.unit(1), Some("m/s²"));
+        ws.multc(1, 2.0, 2).unwrap(); // another frame written: 1 keeps it
+        assert_eq!((ws.unit(1), ws.unit(2)), (Some("m/s²"), None));
+        ws.multc(1, 2.0, 1).unwrap(); // now 1 holds another quantity
+        assert_eq!(ws.unit(1), None);
+        ws.set_unit("unit", 2, "°").unwrap();
+        ws.set_frame("test", 2, vec![0.0; 6]).unwrap();
+        assert_eq!(ws.unit(2), None);
+        ws.set_unit("unit", 2, "°").unwrap();
+        ws.set_unit("unit", 2, "").unwrap();
+        assert_eq!(ws.unit(2), None, "\"\" forgets the unit");
+    }
+
+    #[test]
+    fn a_unit_needs_a_written_frame_and_one_short_line() {
+        let mut ws = Workspace::new();
+        assert!(matches!(
+            ws.set_unit("unit", 3, "m"),
+            Err(FrameError::NeverWritten { frame: 3, .. })
+        ));
+        assert!(matches!(
+            ws.set_unit("unit", 0, "m"),
+            Err(FrameError::BadFrameNumber { .. })
+        ));
+        ws.set_frame("test", 3, vec![1.0]).unwrap();
+        let long = "x".repeat(Workspace::MAX_UNIT_CHARS + 1);
+        assert!(ws
+            .set_unit("unit", 3, &long)
+            .unwrap_err()
+            .to_string()
+            .contains("at most 32"));
+        assert!(ws.set_unit("unit", 3, "m\n/s").is_err());
+        assert_eq!(ws.unit(3), None);
+    }
 
     #[test]
     fn the_memory_limit_names_the_frame_and_leaves_it_alone() {

@@ -109,6 +109,7 @@ impl Workspace {
             values,
             x_axis: axis,
             written_by: command,
+            unit: None,
         });
         Ok(())
     }

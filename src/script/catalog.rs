@@ -695,6 +695,7 @@ pub static COMMANDS: &[Command] = &[
         },
     },
     pl::PLOT,
+    pl::UNIT,
     pl::FIGURE,
     pl::SERIES,
     pl::SERIES_RIGHT,

@@ -235,6 +235,13 @@ fn quick(shared: &Shared, values: &[Dynamic]) -> RhaiResult<String> {
         if let Some(label) = unit_label(&ws, frames[0]) {
             fig.x_axis.label = label;
         }
+        // The y axis says what the frames hold when they agree on a unit.
+        let units: Vec<Option<&str>> = frames.iter().map(|&f| ws.unit(f as usize)).collect();
+        if let Some(Some(unit)) = units.first() {
+            if units.iter().all(|u| u == &Some(*unit)) {
+                fig.set_y_label(unit.to_string());
+            }
+        }
         for (i, &f) in frames.iter().enumerate() {
             check_room(shared, C, &fig, ws.range().len())?;
             let (x, y) = frame_xy(&ws, C, f).or_else(fail)?;
@@ -382,6 +389,26 @@ pub(super) const PLOT: Command = entry!(
         plot_arity!(a, b, c, d, e);
         plot_arity!(a, b, c, d, e, f);
         plot_arity!(a, b, c, d, e, f, g);
+    }
+);
+
+pub(super) const UNIT: Command = entry!(
+    "unit",
+    "unit(F, \"text\")",
+    "name the unit of frame F's values, for plot labels (\"\" forgets it)",
+    "The quick `plot(F…)` titles its y axis with the unit when every frame it draws has the \
+     same one, and the REPL's `:frames` lists it. Any command that writes frame F forgets its \
+     unit, so a label never outlives the quantity it named. At most 32 characters of one line. \
+     The ported macros name the units of the frames they leave (`accs`: m/s², °, rad …).",
+    |engine, shared| {
+        let s = shared.clone();
+        engine.register_fn("unit", move |f: Dynamic, text: Dynamic| -> RhaiResult<()> {
+            let f = args::frame("unit", "the frame", &f)?;
+            let text = args::text("unit", "the unit", &text)?;
+            s.ws.borrow_mut()
+                .set_unit("unit", f, &text)
+                .or_else(|e| fail(e.to_string()))
+        });
     }
 );
 
