@@ -405,10 +405,12 @@ fn run_in(
         } else {
             "does not exist"
         };
-        return Err(format!(
-            "error: the trial folder '{}' {what}",
+        // Recorded as a script's failure is: a headed diagnostic.
+        return Err(crate::script::ScriptError::plain(format!(
+            "the trial folder '{}' {what}",
             dir.display()
-        ));
+        ))
+        .to_string());
     }
     session.retarget(dir.to_path_buf(), out_dir.to_path_buf());
     for (var, value) in vars {

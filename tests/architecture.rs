@@ -128,3 +128,31 @@ fn every_read_goes_through_the_one_opener_and_every_write_through_the_atomic_wri
         }
     }
 }
+
+/// Only the CLI says `error:`: the library's errors are typed and carry no
+/// prefix (a script's diagnostic is headed by `script::error`, which renders
+/// it; the fuzz harness checks that heading).
+#[test]
+fn only_the_cli_and_the_script_diagnostic_write_the_error_prefix() {
+    for (path, text) in sources("src") {
+        let allowed = ["src/cli/", "src/script/error.rs", "src/fuzzing.rs"]
+            .iter()
+            .any(|a| path.to_string_lossy().contains(a));
+        if allowed {
+            continue;
+        }
+        for (n, line) in non_test(&text).lines().enumerate() {
+            let trimmed = line.trim_start();
+            // Taking a diagnostic's heading off is not writing one.
+            if trimmed.starts_with("//") || trimmed.contains("strip_prefix") {
+                continue;
+            }
+            assert!(
+                !line.contains("\"error: "),
+                "{}:{}: a library message starts with `error: `; return a typed error and let the CLI add the prefix",
+                path.display(),
+                n + 1
+            );
+        }
+    }
+}
