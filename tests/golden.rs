@@ -194,8 +194,18 @@ fn check_golden(name: &str, figure: &Figure) {
         eprintln!("rewrote {}", path.display());
         return;
     }
-    let actual = render(figure);
-    let outcome = compare(&load_golden(name), &actual).unwrap_or_else(|e| panic!("{name}: {e}"));
+    check_golden_image(name, &render(figure));
+}
+
+/// Compares an image with its golden (or, with UPDATE_GOLDEN, rewrites it).
+fn check_golden_image(name: &str, actual: &RgbImage) {
+    if std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v != "0") {
+        let path = golden_path(name);
+        actual.save(&path).expect("write golden");
+        eprintln!("rewrote {}", path.display());
+        return;
+    }
+    let outcome = compare(&load_golden(name), actual).unwrap_or_else(|e| panic!("{name}: {e}"));
     if !outcome.passes() {
         let dir = output_dir();
         std::fs::create_dir_all(&dir).expect("create target/golden");
@@ -301,7 +311,7 @@ fn no_stale_goldens() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
         let stem = name.trim_end_matches(".png");
         assert!(
-            GOLDENS.iter().any(|g| g.0 == stem),
+            GOLDENS.iter().any(|g| g.0 == stem) || TEXT_GOLDENS.iter().any(|g| g.0 == stem),
             "tests/golden/{name} is not used by tests/golden.rs"
         );
     }
@@ -449,4 +459,300 @@ fn a_residual_panel_shows_measured_less_calculated_with_its_rms() {
         .unwrap()
         .with_residual_panel()
         .is_none());
+}
+
+// ---- text: glyph placement (issue 11 item 3) ----
+
+/// The line every text check draws: a full stop between digits, and a word
+/// whose letters plotters 0.3.7 spaced unevenly ("calcul ated").
+const TEXT_LINE: &str = "0.16 Hz calculated";
+/// Text goldens: (name, size in px, turned as a left y-axis label?).
+const TEXT_GOLDENS: [(&str, f64, bool); 2] = [
+    ("text_line", 15.0, false),
+    ("text_line_rotated", 18.0, true),
+];
+/// The house sizes: tick and legend labels, axis labels, titles.
+const TEXT_SIZES: [f64; 3] = [15.0, 18.0, 24.0];
+/// The font, read here on its own so the expectations come from the font
+/// file through ab_glyph, not from `magic::plot`.
+static DEJAVU: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+fn text_rgb(size: f64, rotated: bool) -> RgbImage {
+    use plotters::style::FontTransform;
+    let turn = if rotated {
+        FontTransform::Rotate270
+    } else {
+        FontTransform::None
+    };
+    let (pixels, (w, h)) =
+        magic::plot::text::text_image(TEXT_LINE, size, turn).unwrap_or_else(|e| panic!("{e}"));
+    RgbImage::from_raw(w, h, pixels).expect("w × h × 3 bytes")
+}
+
+/// The same line drawn by plotters' own ab_glyph glue (a plain
+/// `BitMapBackend`), at the same place: what the figures had before.
+fn plotters_text_rgb(size: f64) -> RgbImage {
+    use plotters::prelude::*;
+    magic::plot::ensure_font_registered().expect("font");
+    let m = magic::plot::text::TEXT_IMAGE_MARGIN as i32;
+    let (w, h) = (30 * size as u32, 2 * size as u32);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).expect("fill");
+        let style = (magic::plot::FONT_FAMILY, size).into_font().color(&BLACK);
+        root.draw(&Text::new(TEXT_LINE, (m, m), style))
+            .expect("draw");
+    }
+    RgbImage::from_raw(w, h, buf).expect("buffer")
+}
+
+/// Coverage of a pixel of black text on white: 0 (paper) to 1 (ink).
+fn ink(img: &RgbImage, x: u32, y: u32) -> f64 {
+    let p = img.get_pixel(x, y).0;
+    1.0 - f64::from(*p.iter().min().expect("three channels")) / 255.0
+}
+
+/// One glyph's ink as measured on the image: its coverage centroid and its
+/// lowest row at least half covered.
+#[derive(Debug)]
+struct InkGlyph {
+    centroid_x: f64,
+    lowest_row: u32,
+    /// The bottom edge of the ink, in px from the image's top: the lowest
+    /// inked row plus its coverage relative to the row above in the same
+    /// column (a flat bottom edge at y covers row floor(y) by its fraction
+    /// of what the column's ink covers above; the ratio takes out a narrow
+    /// glyph's partial horizontal coverage).
+    bottom_edge: f64,
+}
+
+/// The ink of a one-line image, glyph by glyph: the columns between the
+/// middles of the font's gaps (`bounds`: each glyph's exact ink extent)
+/// belong to that glyph. At small sizes neighbouring glyphs share faint
+/// anti-aliased columns, so blank columns cannot split them.
+fn ink_glyphs(img: &RgbImage, bounds: &[(f64, f64)]) -> Vec<InkGlyph> {
+    let cut = |i: usize| -> f64 {
+        if i == 0 {
+            f64::NEG_INFINITY
+        } else if i == bounds.len() {
+            f64::INFINITY
+        } else {
+            (bounds[i - 1].1 + bounds[i].0) / 2.0
+        }
+    };
+    (0..bounds.len())
+        .map(|i| {
+            let (lo, hi) = (cut(i), cut(i + 1));
+            let (mut sum, mut moment, mut lowest) = (0.0, 0.0, 0);
+            let mut bottom = (0, 0.0);
+            let columns = || (0..img.width()).filter(|&x| (lo..hi).contains(&(f64::from(x) + 0.5)));
+            for x in columns() {
+                for y in 0..img.height() {
+                    let c = ink(img, x, y);
+                    sum += c;
+                    moment += c * (f64::from(x) + 0.5);
+                    if c >= 0.5 {
+                        lowest = lowest.max(y);
+                    }
+                    if c > 0.0 && y > bottom.0 {
+                        bottom = (y, 0.0);
+                    }
+                }
+            }
+            for x in columns() {
+                let (c, above) = (ink(img, x, bottom.0), ink(img, x, bottom.0 - 1));
+                if above > 0.0 {
+                    bottom.1 = f64::max(bottom.1, (c / above).min(1.0));
+                }
+            }
+            InkGlyph {
+                centroid_x: moment / sum,
+                lowest_row: lowest,
+                bottom_edge: f64::from(bottom.0) + bottom.1,
+            }
+        })
+        .collect()
+}
+
+/// What the font says, with no rounding: each visible glyph's coverage
+/// centroid when drawn at its exact pen position (advances and kerning
+/// summed from `x0`) and its exact ink extent.
+fn font_glyphs(size: f64, x0: f32) -> Vec<(f64, (f64, f64))> {
+    use ab_glyph::{point, Font, FontRef, ScaleFont};
+    let font = FontRef::try_from_slice(DEJAVU).expect("DejaVu Sans parses");
+    let scaled = font.as_scaled(size as f32);
+    let (mut pen, mut prev) = (x0, None);
+    let mut out = Vec::new();
+    for c in TEXT_LINE.chars() {
+        let id = scaled.glyph_id(c);
+        if let Some(p) = prev {
+            pen += scaled.kern(p, id);
+        }
+        let glyph = id.with_scale_and_position(size as f32, point(pen, 50.0));
+        if let Some(outline) = font.outline_glyph(glyph) {
+            let b = outline.px_bounds();
+            let (mut sum, mut moment) = (0.0, 0.0);
+            outline.draw(|x, _, c| {
+                sum += f64::from(c);
+                moment += f64::from(c) * (f64::from(b.min.x) + f64::from(x) + 0.5);
+            });
+            // The outline's exact extent: font units, scaled.
+            let ob = font
+                .outline(id)
+                .expect("an outlined glyph has an outline")
+                .bounds;
+            let sf = scaled.h_scale_factor();
+            let extent = (
+                f64::from(pen + ob.min.x * sf),
+                f64::from(pen + ob.max.x * sf),
+            );
+            out.push((moment / sum, extent));
+        }
+        pen += scaled.h_advance(id);
+        prev = Some(id);
+    }
+    out
+}
+
+/// What the measurements of one rendering came to.
+#[derive(Debug)]
+struct TextMeasure {
+    /// Lowest half-covered row of the full stop less that of the "1" beside it.
+    full_stop_drop: i64,
+    /// The same from the ink's sub-pixel bottom edges, in px.
+    full_stop_drop_px: f64,
+    /// Largest |measured − font| centroid of any glyph, in px.
+    worst_centroid_px: f64,
+    /// Largest |measured − font| gap between successive letters of "calculated".
+    worst_gap_px: f64,
+    /// Measured ink width less the font's ink width, in px.
+    ink_width_error_px: f64,
+}
+
+fn measure_text(img: &RgbImage, size: f64) -> TextMeasure {
+    let m = magic::plot::text::TEXT_IMAGE_MARGIN as f32;
+    let expected = font_glyphs(size, m);
+    let bounds: Vec<_> = expected.iter().map(|e| e.1).collect();
+    let font: Vec<f64> = expected.iter().map(|e| e.0).collect();
+    let extent = (bounds[0].0, bounds[bounds.len() - 1].1);
+    let glyphs = ink_glyphs(img, &bounds);
+    assert_eq!(glyphs.len(), 16, "visible glyphs of {TEXT_LINE:?}");
+    // "0", ".", "1", "6", "H", "z", then "calculated".
+    let full_stop_drop = i64::from(glyphs[1].lowest_row) - i64::from(glyphs[2].lowest_row);
+    let full_stop_drop_px = glyphs[1].bottom_edge - glyphs[2].bottom_edge;
+    let worst_centroid_px = glyphs
+        .iter()
+        .zip(&font)
+        .map(|(g, f)| (g.centroid_x - f).abs())
+        .fold(0.0, f64::max);
+    let word = 6..16;
+    let worst_gap_px = word
+        .clone()
+        .zip(word.skip(1))
+        .map(|(a, b)| {
+            let measured = glyphs[b].centroid_x - glyphs[a].centroid_x;
+            (measured - (font[b] - font[a])).abs()
+        })
+        .fold(0.0, f64::max);
+    // The ink's extent at half coverage: an edge at x half-covers column
+    // round(x), so this width is the exact one within a pixel.
+    let half = |x: u32| (0..img.height()).any(|y| ink(img, x, y) >= 0.5);
+    let left = (0..img.width()).find(|&x| half(x)).expect("ink");
+    let right = (0..img.width()).rev().find(|&x| half(x)).expect("ink") + 1;
+    let ink_width_error_px = f64::from(right - left) - (extent.1 - extent.0);
+    TextMeasure {
+        full_stop_drop,
+        full_stop_drop_px,
+        worst_centroid_px,
+        worst_gap_px,
+        ink_width_error_px,
+    }
+}
+
+#[test]
+fn text_line() {
+    let (name, size, rotated) = TEXT_GOLDENS[0];
+    check_golden_image(name, &text_rgb(size, rotated));
+}
+
+#[test]
+fn text_line_rotated() {
+    let (name, size, rotated) = TEXT_GOLDENS[1];
+    check_golden_image(name, &text_rgb(size, rotated));
+}
+
+/// At every house size, the glyphs sit where the font puts them: the full
+/// stop on the digits' baseline, each glyph's ink centroid within 0.6 px of
+/// its exact (unrounded) place (rounding the origin to a whole pixel moves
+/// it at most 0.5 px), the gaps of "calculated" as the font's advances and
+/// kerning say within 1 px, and the ink as wide as the font's within 1 px.
+#[test]
+fn text_sits_on_its_baseline_with_the_fonts_spacing() {
+    for size in TEXT_SIZES {
+        let m = measure_text(&text_rgb(size, false), size);
+        eprintln!("ours at {size} px: {m:?}");
+        assert!(m.full_stop_drop.abs() <= 1, "{size} px: {m:?}");
+        // One baseline row for every glyph: the full stop's and the "1"'s
+        // flat bottoms are the same edge, to the anti-aliasing's resolution.
+        assert!(m.full_stop_drop_px.abs() <= 0.05, "{size} px: {m:?}");
+        assert!(m.worst_centroid_px <= 0.6, "{size} px: {m:?}");
+        assert!(m.worst_gap_px <= 1.0, "{size} px: {m:?}");
+        assert!(m.ink_width_error_px.abs() <= 1.0, "{size} px: {m:?}");
+    }
+}
+
+/// The same measurements catch plotters' own text drawing (a plain
+/// `BitMapBackend`), which these checks exist to keep out.
+#[test]
+fn the_text_checks_catch_plotters_own_glyph_placement() {
+    for size in TEXT_SIZES {
+        let m = measure_text(&plotters_text_rgb(size), size);
+        eprintln!("plotters at {size} px: {m:?}");
+        assert!(
+            m.full_stop_drop.abs() > 1 || m.worst_centroid_px > 0.6 || m.worst_gap_px > 1.0,
+            "{size} px: {m:?}"
+        );
+    }
+}
+
+/// The rotated label (a left y axis: read bottom to top) is the flat line
+/// turned a quarter counter-clockwise, pixel for pixel: flat (u, v) lands on
+/// (v, 2m + w − u), w the layout width and m the margin.
+#[test]
+fn a_rotated_label_is_the_flat_line_turned() {
+    let size = TEXT_GOLDENS[1].1;
+    let (flat, turned) = (text_rgb(size, false), text_rgb(size, true));
+    assert_eq!(flat.width(), turned.height());
+    assert_eq!(flat.height(), turned.width());
+    let m = magic::plot::text::TEXT_IMAGE_MARGIN;
+    let w = flat.width() - 2 * m;
+    let (mut inked, mut turned_inked) = (0, 0);
+    for (u, v, p) in flat.enumerate_pixels() {
+        if p.0 != [255, 255, 255] {
+            inked += 1;
+            let (x, y) = (v, 2 * m + w - u);
+            assert_eq!(
+                turned.get_pixel(x, y),
+                p,
+                "flat ({u}, {v}) → turned ({x}, {y})"
+            );
+        }
+    }
+    for p in turned.pixels() {
+        if p.0 != [255, 255, 255] {
+            turned_inked += 1;
+        }
+    }
+    assert!(inked > 100, "the line has ink");
+    assert_eq!(
+        inked, turned_inked,
+        "no ink in the turned label but the line's"
+    );
+    // Bottom to top: the first glyph ("0") is at the bottom.
+    let lowest_ink_row = (0..turned.height())
+        .rev()
+        .find(|&y| (0..turned.width()).any(|x| turned.get_pixel(x, y).0 != [255, 255, 255]))
+        .expect("ink");
+    assert!(lowest_ink_row > turned.height() - 2 * m, "{lowest_ink_row}");
 }

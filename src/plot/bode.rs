@@ -8,8 +8,7 @@ use super::font::ensure_font_registered;
 use super::output::Format;
 use super::render;
 use super::PlotError;
-use image::ImageEncoder;
-use plotters::prelude::{BitMapBackend, DrawingArea, DrawingBackend, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{DrawingArea, DrawingBackend};
 use std::path::Path;
 
 /// What a Bode figure shows: frequencies in Hz, gains as ratios, phases in
@@ -83,27 +82,15 @@ impl BodeData {
         let (width, height) = BODE_SIZE;
         let bytes = match Format::from_path(path)? {
             Format::Png => {
-                let mut pixels = vec![0u8; width as usize * height as usize * 3];
-                {
-                    let root = BitMapBackend::with_buffer(&mut pixels, (width, height))
-                        .into_drawing_area();
-                    draw_stacked(&root, &gain, &phase)?;
-                }
-                let mut png = Vec::new();
-                use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-                PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Up)
-                    .write_image(&pixels, width, height, image::ColorType::Rgb8)
-                    .map_err(|e| PlotError::Encode(e.to_string()))?;
-                png
+                let (pixels, size, ()) =
+                    super::output::with_bitmap((width, height), 1.0, |root| {
+                        draw_stacked(root, &gain, &phase)
+                    })?;
+                super::output::encode_png(&pixels, size, super::output::BASE_DPI)?
             }
             Format::Svg => {
-                let mut svg = String::new();
-                {
-                    let root =
-                        SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
-                    draw_stacked(&root, &gain, &phase)?;
-                }
-                svg.into_bytes()
+                super::output::with_svg((width, height), |root| draw_stacked(root, &gain, &phase))?
+                    .into_bytes()
             }
         };
         crate::io::atomic::write(path, &bytes)?;

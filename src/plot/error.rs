@@ -43,6 +43,15 @@ pub enum PlotError {
         min: u32,
         max: u32,
     },
+    #[error("print scale {scale} is invalid: expected a finite number from {min} to {max}")]
+    InvalidScale { scale: f64, min: f64, max: f64 },
+    #[error("print scale {scale} makes a {width}x{height} image: expected at most {limit} pixels")]
+    ScaledTooLarge {
+        scale: f64,
+        width: u32,
+        height: u32,
+        limit: u64,
+    },
     #[error("cannot save '{path}': expected a .png or .svg extension, found {found}")]
     UnsupportedExtension { path: PathBuf, found: String },
     #[error(

@@ -13,6 +13,16 @@ pub const FONT_FAMILY: &str = "sans-serif";
 /// DejaVu Sans (Bitstream Vera licence, see assets/fonts/DejaVuSans-LICENSE.txt).
 static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
+static FONT: OnceLock<ab_glyph::FontRef<'static>> = OnceLock::new();
+
+/// The embedded font for our own text layout (`text.rs`). The bytes are
+/// checked by a unit test, so a broken embed fails the build's tests, not a run.
+pub(crate) fn dejavu() -> &'static ab_glyph::FontRef<'static> {
+    FONT.get_or_init(|| {
+        ab_glyph::FontRef::try_from_slice(DEJAVU_SANS).expect("the embedded DejaVu Sans parses")
+    })
+}
+
 static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
 
 /// Registers the embedded font; cheap after the first call. Every drawing

@@ -16,6 +16,7 @@ mod output;
 mod quick;
 mod render;
 mod style;
+pub mod text;
 
 pub use axis::format_tick;
 pub use bode::{BodeData, BODE_SIZE};
@@ -25,6 +26,6 @@ pub use figure::{
     Series, Style, COLOUR_NAMES, DEFAULT_SIZE, MAX_PANELS, NAMED_COLOURS, SIZE_LIMITS,
 };
 pub use font::{ensure_font_registered, FONT_FAMILY};
-pub use output::Format;
+pub use output::{check_scale, Format, BASE_DPI, SCALE_LIMITS};
 pub use quick::quick_plot;
 pub use render::PixelLayout;
