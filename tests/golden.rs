@@ -718,7 +718,8 @@ fn the_text_checks_catch_plotters_own_glyph_placement() {
 
 /// The rotated label (a left y axis: read bottom to top) is the flat line
 /// turned a quarter counter-clockwise, pixel for pixel: flat (u, v) lands on
-/// (v, 2m + w − u), w the layout width and m the margin.
+/// (v, 2m + w − 1 − u), w the layout width and m the margin, which is the
+/// whole image turned.
 #[test]
 fn a_rotated_label_is_the_flat_line_turned() {
     let size = TEXT_GOLDENS[1].1;
@@ -731,7 +732,7 @@ fn a_rotated_label_is_the_flat_line_turned() {
     for (u, v, p) in flat.enumerate_pixels() {
         if p.0 != [255, 255, 255] {
             inked += 1;
-            let (x, y) = (v, 2 * m + w - u);
+            let (x, y) = (v, 2 * m + w - 1 - u);
             assert_eq!(
                 turned.get_pixel(x, y),
                 p,
@@ -755,4 +756,84 @@ fn a_rotated_label_is_the_flat_line_turned() {
         .find(|&y| (0..turned.width()).any(|x| turned.get_pixel(x, y).0 != [255, 255, 255]))
         .expect("ink");
     assert!(lowest_ink_row > turned.height() - 2 * m, "{lowest_ink_row}");
+}
+
+// ---- print scale (issue 11 item 4) ----
+
+/// Mean absolute difference, in grey levels (0-255) per channel, between an
+/// image at scale `k` box-filtered down by `k` and the image at scale 1;
+/// `shift` moves the scale-1 image right by that many pixels (a control).
+fn scale_mad(scaled: &[u8], (w, h): (u32, u32), k: u32, base: &[u8], shift: u32) -> f64 {
+    let (bw, bh) = (w / k, h / k);
+    let mut total = 0.0;
+    let mut n = 0usize;
+    for y in 0..bh {
+        for x in shift..bw {
+            for c in 0..3 {
+                let mut sum = 0.0;
+                for dy in 0..k {
+                    for dx in 0..k {
+                        let i = (((y * k + dy) * w + x * k + dx) * 3 + c) as usize;
+                        sum += f64::from(scaled[i]);
+                    }
+                }
+                let mean = sum / f64::from(k * k);
+                let j = ((y * bw + x - shift) * 3 + c) as usize;
+                total += (mean - f64::from(base[j])).abs();
+                n += 1;
+            }
+        }
+    }
+    total / n as f64
+}
+
+/// Largest mean absolute difference allowed between a figure at scale k,
+/// box-filtered down by k, and the same figure at scale 1, in grey levels
+/// per channel: (k, limit). Measured on the seven golden figures: 1.20
+/// (fig05) to 3.72 (fig19) at scale 2, 1.23 to 4.59 at scale 3. What is
+/// left is rasterisation: a polygon edge, a jagged slope or a glyph's
+/// anti-aliasing drawn at the finer grid averages to slightly different
+/// greys, largest where curves are dense. Moving the scale-1 image one
+/// pixel to the right gives 5.0 (fig05) to 16.0 (fig19), at least four
+/// times each figure's own difference, and the test checks that control.
+const MAX_SCALE_MAD: [(u32, f64); 2] = [(2, 4.5), (3, 5.5)];
+
+#[test]
+fn a_figure_at_scale_2_is_the_same_picture_at_twice_the_resolution() {
+    for (name, number, _) in GOLDENS {
+        let fig = figure(number, None);
+        let (base, (w1, h1), _) = fig.render_rgb_scaled(1.0).expect("scale 1");
+        assert_eq!((w1, h1), (fig.width, fig.height));
+        for (k, limit) in MAX_SCALE_MAD {
+            let (big, (w, h), _) = fig.render_rgb_scaled(f64::from(k)).expect("scaled");
+            assert_eq!((w, h), (k * w1, k * h1), "{name} at scale {k}");
+            let mad = scale_mad(&big, (w, h), k, &base, 0);
+            let shifted = scale_mad(&big, (w, h), k, &base, 1);
+            eprintln!("{name} scale {k}: MAD {mad:.3}, against a 1 px shift {shifted:.3}");
+            assert!(mad <= limit, "{name} at scale {k}: MAD {mad:.3}");
+            assert!(
+                shifted > 3.0 * mad,
+                "{name}: a one-pixel shift must stand out ({shifted:.3})"
+            );
+        }
+    }
+}
+
+/// A scaled PNG records 96 × scale dpi (pHYs, pixels per metre).
+#[test]
+fn a_scaled_png_records_its_resolution() {
+    let fig = figure(7, None);
+    for (scale, ppm) in [(1.0, 3780u32), (2.0, 7559), (3.0, 11339)] {
+        let png = fig.render_png_scaled(scale).expect("png");
+        let at = png
+            .windows(4)
+            .position(|w| w == b"pHYs")
+            .expect("a pHYs chunk");
+        let x = u32::from_be_bytes(png[at + 4..at + 8].try_into().unwrap());
+        let y = u32::from_be_bytes(png[at + 8..at + 12].try_into().unwrap());
+        assert_eq!((x, y, png[at + 12]), (ppm, ppm, 1), "scale {scale}");
+        let decoded = image::load_from_memory(&png).expect("decodes").to_rgb8();
+        let k = scale as u32;
+        assert_eq!(decoded.dimensions(), (1000 * k, 700 * k));
+    }
 }

@@ -210,8 +210,28 @@ impl<DB: DrawingBackend> Pixels<DB> {
         )
     }
 
+    /// A stroke width at this scale. plotters strokes a line wider than one
+    /// pixel as a polygon whose edges are both filled, so it covers w + 1
+    /// pixels across, and a one-pixel line covers one: the scaled width is
+    /// the one covering `scale` times as much (k(w + 1) − 1, or k). Against
+    /// plain k·w this takes the mean difference of Fig. 10 at scale 2,
+    /// box-filtered down, from 2.85 to 2.49 grey levels (tests/golden.rs).
+    /// A polygon's vertex: plotters fills polygons in continuous
+    /// coordinates, where a nominal vertex is a pixel corner.
+    fn corner(&self, (x, y): BackendCoord) -> BackendCoord {
+        (self.edge(x), self.edge(y))
+    }
+
     fn width(&self, w: u32) -> u32 {
-        ((f64::from(w) * self.scale()).round() as u32).max(1)
+        let k = self.scale();
+        let covered = if w <= 1 { 0.0 } else { 1.0 };
+        ((k * (f64::from(w) + covered) - covered).round() as u32).max(1)
+    }
+
+    /// A circle's radius at this scale: plotters fills 2r + 1 pixels across.
+    fn radius(&self, r: u32) -> u32 {
+        let across = self.scale() * (2.0 * f64::from(r) + 1.0);
+        ((across - 1.0) / 2.0).round().max(0.0) as u32
     }
 
     fn stroke<S: BackendStyle>(&self, style: &S) -> Stroke {
@@ -222,6 +242,8 @@ impl<DB: DrawingBackend> Pixels<DB> {
     }
 
     /// Fills the blocks of nominal pixels `a..=b` (corners, any order).
+    /// The inner backend's filled rectangle is half-open, `[ul, br)`, as
+    /// `BitMapBackend`'s is (its `fill_rect_fast` stops before `br`).
     fn fill_block(
         &mut self,
         a: BackendCoord,
@@ -231,8 +253,23 @@ impl<DB: DrawingBackend> Pixels<DB> {
         let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
         let (y0, y1) = (a.1.min(b.1), a.1.max(b.1));
         let ul = (self.edge(x0), self.edge(y0));
-        let br = (self.edge(x1 + 1) - 1, self.edge(y1 + 1) - 1);
+        let br = (self.edge(x1 + 1), self.edge(y1 + 1));
         self.inner.draw_rect(ul, br, &color, true)
+    }
+}
+
+/// Where pixel (x, y) of an unturned line lands when turned about the
+/// anchor. A pixel is the unit square from its corner (x, y), so a quarter
+/// turn maps it to the square whose corner is one less on the axis that
+/// changes sign; plotters' `FontTransform::transform` turns the corner
+/// itself, one pixel off, which is a whole pixel at scale 1 but half of one
+/// at scale 2.
+fn turn_pixel(transform: &FontTransform, x: i32, y: i32) -> (i32, i32) {
+    match transform {
+        FontTransform::None => (x, y),
+        FontTransform::Rotate90 => (-y - 1, x),
+        FontTransform::Rotate180 => (-x - 1, -y - 1),
+        FontTransform::Rotate270 => (y, -x - 1),
     }
 }
 
@@ -370,7 +407,10 @@ impl<DB: DrawingBackend> DrawingBackend for Pixels<DB> {
             return Ok(());
         }
         if fill {
-            return self.fill_block(upper_left, bottom_right, style.color());
+            // Half-open at this scale too: the blocks of [ul, br).
+            let ul = (self.edge(upper_left.0), self.edge(upper_left.1));
+            let br = (self.edge(bottom_right.0), self.edge(bottom_right.1));
+            return self.inner.draw_rect(ul, br, &style.color(), true);
         }
         let (l, t) = upper_left;
         let (r, b) = bottom_right;
@@ -401,7 +441,7 @@ impl<DB: DrawingBackend> DrawingBackend for Pixels<DB> {
             return Ok(());
         }
         let stroke = self.stroke(style);
-        let points: Vec<_> = path.into_iter().map(|p| self.centre(p)).collect();
+        let points: Vec<_> = path.into_iter().map(|p| self.corner(p)).collect();
         self.inner.draw_path(points, &stroke)
     }
 
@@ -416,7 +456,7 @@ impl<DB: DrawingBackend> DrawingBackend for Pixels<DB> {
             return self.inner.draw_circle(center, radius, style, fill);
         }
         let stroke = self.stroke(style);
-        let r = (f64::from(radius) * self.scale()).round() as u32;
+        let r = self.radius(radius);
         let c = self.centre(center);
         self.inner.draw_circle(c, r, &stroke, fill)
     }
@@ -429,7 +469,7 @@ impl<DB: DrawingBackend> DrawingBackend for Pixels<DB> {
         if self.unscaled() {
             return self.inner.fill_polygon(vert, style);
         }
-        let points: Vec<_> = vert.into_iter().map(|p| self.centre(p)).collect();
+        let points: Vec<_> = vert.into_iter().map(|p| self.corner(p)).collect();
         self.inner.fill_polygon(points, &style.color())
     }
 
@@ -494,7 +534,7 @@ impl<DB: DrawingBackend> DrawingBackend for Pixels<DB> {
                     if result.is_err() {
                         return;
                     }
-                    let (x, y) = transform.transform(x, y);
+                    let (x, y) = turn_pixel(&transform, x, y);
                     let (x, y) = (origin.0 + x, origin.1 + y);
                     if x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h {
                         let blended = BackendColor {
