@@ -23,14 +23,16 @@ use std::sync::OnceLock;
 /// - untouched build: score 1.000000 and 0 changed pixels (the trials are
 ///   simulated with fixed seeds and the output is byte-identical run to run);
 /// - the plotted frame of each figure scaled by 1.01 (score / pixels
-///   changed): fig05 (frame 2, whose PSD then moves by 2 %) 0.998591 /
-///   0.065 %, fig07 (56) 0.889706 / 3.471 %, fig10 (54) 0.985855 / 0.670 %,
-///   fig17 (54) 0.970795 / 1.094 %, fig19 (51) 0.987228 / 0.626 %, fig20
-///   (51) 0.999113 / 0.031 %, fig24 (51) 0.979086 / 0.708 %.
+///   changed, with our own glyph drawing, `src/plot/text.rs`): fig05
+///   (frame 2, whose PSD then moves by 2 %) 0.998705 / 0.043 %, fig07 (56)
+///   0.778322 / 9.299 % (its caption's measured numbers change and reflow),
+///   fig10 (54) 0.990646 / 0.457 %, fig17 (54) 0.964629 / 1.753 %, fig19
+///   (51) 0.986726 / 1.277 %, fig20 (51) 0.998661 / 0.040 %, fig24 (51)
+///   0.972174 / 1.472 %.
 ///
 /// The spectra are the closest calls: a 1 % change of a signal is a 2 %
 /// change of its PSD, 0.009 decade on a log axis, under a pixel, so only the
-/// anti-aliased edges of the curve move (fig20: 0.031 % of pixels, three
+/// anti-aliased edges of the curve move (fig20: 0.040 % of pixels, four
 /// times the threshold).
 ///
 /// So the thresholds sit far above a 1% change yet leave a little room for

@@ -16,6 +16,7 @@ fn paper_writes_every_figure_and_both_reports() {
             threads: 0,
             svg: true,
             residuals: false,
+            scale: 1.0,
         },
         &|p| heard.lock().unwrap().push(p),
     )
@@ -396,6 +397,7 @@ fn report_html_renders_in_a_headless_browser() {
         threads: 0,
         svg: false,
         residuals: false,
+        scale: 1.0,
     })
     .expect("paper generation succeeds");
     let url = format!("file://{}", report.report_html.display());

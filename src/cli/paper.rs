@@ -20,6 +20,11 @@ pub struct PaperArgs {
     /// Draw a residual panel (measured − calculated, rms and max) under each comparison.
     #[arg(long)]
     residuals: bool,
+    /// Print scale of the PNGs, a number from 1 to 8: K times the pixels in
+    /// each direction with text, lines, marks and margins scaled alike (the
+    /// same picture at K times the resolution), 96·K dpi recorded in the file.
+    #[arg(long, default_value_t = 1.0, value_name = "K")]
+    scale: f64,
 }
 
 pub fn paper(args: PaperArgs) -> Result<(), String> {
@@ -28,6 +33,7 @@ pub fn paper(args: PaperArgs) -> Result<(), String> {
         threads: args.threads,
         svg: args.svg,
         residuals: args.residuals,
+        scale: args.scale,
     };
     let report = if args.quiet {
         crate::paper::generate(&options)?

@@ -29,6 +29,10 @@ pub struct PaperOptions {
     pub svg: bool,
     /// Draw a residual panel (measured − calculated) under each comparison.
     pub residuals: bool,
+    /// Print scale of the PNGs (1 to 8): K times the pixels in each
+    /// direction, the same picture (text, lines, marks and margins scaled),
+    /// 96·K dpi recorded in the file.
+    pub scale: f64,
 }
 
 impl Default for PaperOptions {
@@ -38,6 +42,7 @@ impl Default for PaperOptions {
             threads: 0,
             svg: false,
             residuals: false,
+            scale: 1.0,
         }
     }
 }
@@ -304,6 +309,8 @@ pub fn generate_with_progress(
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<PaperReport, String> {
     let started = Instant::now();
+    // Refused before anything is simulated or written.
+    crate::plot::check_scale(options.scale, (1, 1)).map_err(|e| format!("paper: --scale: {e}"))?;
     let out = &options.out_dir;
     std::fs::create_dir_all(out)
         .map_err(|e| format!("paper: cannot create '{}': {e}", out.display()))?;
@@ -365,11 +372,14 @@ pub fn generate_with_progress(
             };
             let r = spec
                 .for_report()
-                .render_png()
+                .render_png_scaled(options.scale)
                 .map_err(|e| e.to_string())
                 .and_then(|bytes| write(&path, &bytes).map(|_| bytes))
                 .and_then(|bytes| {
-                    let full = spec.figure.render_png().map_err(|e| e.to_string())?;
+                    let full = spec
+                        .figure
+                        .render_png_scaled(options.scale)
+                        .map_err(|e| e.to_string())?;
                     write(&captioned, &full)?;
                     if options.svg {
                         let svg = spec.for_report().render_svg().map_err(|e| e.to_string())?;
@@ -407,4 +417,30 @@ pub fn generate_with_progress(
         checks,
         total: started.elapsed(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bad print scale is refused with its value named, before anything
+    /// is simulated or any folder made.
+    #[test]
+    fn a_bad_scale_is_refused_before_any_work() {
+        let dir = tempfile::tempdir().unwrap();
+        for bad in [0.0, 0.99, 8.01, f64::NAN, f64::INFINITY, -1.0] {
+            let out = dir.path().join("paper");
+            let err = generate(&PaperOptions {
+                out_dir: out.clone(),
+                scale: bad,
+                ..PaperOptions::default()
+            })
+            .unwrap_err();
+            assert!(
+                err.contains("--scale") && err.contains("from 1 to 8"),
+                "{err}"
+            );
+            assert!(!out.exists(), "scale {bad} made the output folder");
+        }
+    }
 }
