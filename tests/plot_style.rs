@@ -213,3 +213,48 @@ fn misuse_is_an_error_naming_the_command() {
     }
     assert!(!out.join("x.png").exists(), "a refused figure left a file");
 }
+
+/// `save(fig, file, scale)` writes the same figure at scale times the
+/// pixels; a scale out of 1..=8 or not a number is refused, no file left.
+#[test]
+fn save_takes_a_print_scale() {
+    let out = scratch("scale");
+    let mut s = session(&out);
+    let script = format!(
+        "{FRAMES} let f = figure(\"scaled\"); series(f, 3, \"line:red\", \"sin\"); \
+         save(f, \"one.png\"); save(f, \"two.png\", 2); save(f, \"half.png\", 2.5);"
+    );
+    run(&mut s, &script);
+    let size = |name: &str| image::open(out.join(name)).unwrap().to_rgb8().dimensions();
+    let (w, h) = size("one.png");
+    assert_eq!(size("two.png"), (2 * w, 2 * h));
+    assert_eq!(size("half.png"), ((w * 5).div_ceil(2), (h * 5).div_ceil(2)));
+    // The red curve covers about four times the pixels at twice the size.
+    let (one, two) = (
+        count(&out.join("one.png"), RED),
+        count(&out.join("two.png"), RED),
+    );
+    assert!(
+        (3.0..5.0).contains(&(two as f64 / one as f64)),
+        "red pixels: {one} at scale 1, {two} at scale 2"
+    );
+    for bad in ["0.5", "9", "1e9", "-1"] {
+        let script = format!(
+            "{FRAMES} let f = figure(\"\"); series(f, 3, \"line\", \"s\"); save(f, \"bad.png\", {bad});"
+        );
+        let err = s.run_source("bad.rhai", &script).unwrap_err();
+        assert!(
+            err.message.contains("save: print scale") && err.message.contains("from 1 to 8"),
+            "{bad}: {}",
+            err.message
+        );
+    }
+    let err = s
+        .run_source(
+            "bad.rhai",
+            &format!("{FRAMES} let f = figure(\"\"); series(f, 3, \"line\", \"s\"); save(f, \"bad.png\", \"big\");"),
+        )
+        .unwrap_err();
+    assert!(err.message.contains("print scale"), "{}", err.message);
+    assert!(!out.join("bad.png").exists(), "a refused scale left a file");
+}

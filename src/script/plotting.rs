@@ -249,7 +249,7 @@ fn quick(shared: &Shared, values: &[Dynamic]) -> RhaiResult<String> {
             fig.push_series(s.with_color(crate::plot::cycle_colour(i)));
         }
     }
-    save_figure(shared, C, &fig, &name)
+    save_figure(shared, C, &fig, &name, 1.0)
 }
 
 /// Most series one figure holds (a legend of more is unreadable anyway).
@@ -271,17 +271,31 @@ fn check_room(shared: &Shared, command: &str, fig: &Figure, new_points: usize) -
         .or_else(|e| fail(format!("{command}: {e}")))
 }
 
-fn save_figure(shared: &Shared, command: &str, fig: &Figure, name: &str) -> RhaiResult<String> {
+fn save_figure(
+    shared: &Shared,
+    command: &str,
+    fig: &Figure,
+    name: &str,
+    scale: f64,
+) -> RhaiResult<String> {
     shared
         .budget()
         .check_time()
+        .or_else(|e| fail(format!("{command}: {e}")))?;
+    crate::plot::check_scale(scale, (fig.width, fig.height))
+        .or_else(|e| fail(format!("{command}: {e}")))?;
+    // The RGB buffer a PNG is drawn into, at its scale.
+    let (w, h) = crate::plot::text::scaled_size((fig.width, fig.height), scale);
+    shared
+        .budget()
+        .check_bytes("the figure's pixels", u64::from(w) * u64::from(h) * 3)
         .or_else(|e| fail(format!("{command}: {e}")))?;
     let path = shared
         .sandbox
         .borrow()
         .write_path(command, name)
         .or_else(fail)?;
-    fig.save(&path)
+    fig.save_scaled(&path, scale)
         .or_else(|e| fail(format!("{command}: {e}")))?;
     Ok(path.display().to_string())
 }
@@ -767,7 +781,9 @@ pub(super) const SAVE: Command = entry!(
     "save(fig, \"file.png\") -> path",
     "render the figure as PNG or SVG (by extension) into --out; returns the path written",
     "The file is written whole or not at all (a temporary file renamed). Checks the run's \
-     deadline first.",
+     deadline first. `save(fig, \"file.png\", scale)` draws a PNG at a print scale from 1 to \
+     8: scale times the pixels in each direction, text, lines and marks scaled alike, \
+     96·scale dpi recorded in the file (an SVG has no scale).",
     |engine, shared| {
         let s = shared.clone();
         engine.register_fn(
@@ -776,7 +792,18 @@ pub(super) const SAVE: Command = entry!(
                 let fig = figure_arg("save", &f)?;
                 let name = args::text("save", "the file name", &name)?;
                 let fig = fig.0.borrow();
-                save_figure(&s, "save", &fig, &name)
+                save_figure(&s, "save", &fig, &name, 1.0)
+            },
+        );
+        let s = shared.clone();
+        engine.register_fn(
+            "save",
+            move |f: Dynamic, name: Dynamic, scale: Dynamic| -> RhaiResult<String> {
+                let fig = figure_arg("save", &f)?;
+                let name = args::text("save", "the file name", &name)?;
+                let scale = args::number("save", "the print scale", &scale)?;
+                let fig = fig.0.borrow();
+                save_figure(&s, "save", &fig, &name, scale)
             },
         );
     }
