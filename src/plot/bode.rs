@@ -64,7 +64,7 @@ impl BodeData {
         let gain = panel(&self.title, "Gain", &self.model_gain, &self.measured_gain).legend(false);
         let phase = panel(
             "",
-            "Phase (deg)",
+            "Phase (°)",
             &self.model_phase_deg,
             &self.measured_phase_deg,
         )
