@@ -128,22 +128,6 @@ impl TextLine {
             }
         }
     }
-
-    /// The ink's horizontal extent `[left, right)` in the line's frame with
-    /// a `Left` anchor: what [`TextLine::coverage`] can touch.
-    pub fn ink_columns(&self) -> Option<(i32, i32)> {
-        let font = dejavu();
-        let mut span: Option<(i32, i32)> = None;
-        for &(id, pen) in &self.glyphs {
-            let glyph = id.with_scale_and_position(self.scale, point(pen.round(), 0.0));
-            if let Some(outline) = font.outline_glyph(glyph) {
-                let b = outline.px_bounds();
-                let (l, r) = (b.min.x as i32, b.max.x as i32);
-                span = Some(span.map_or((l, r), |(a, z)| (a.min(l), z.max(r))));
-            }
-        }
-        span
-    }
 }
 
 /// What the wrapper is drawing into.
@@ -642,5 +626,62 @@ mod svg_tests {
         let want = format!(r#"font-size="{}""#, em * super::PLOTTERS_SVG_EM / 1.24);
         assert!(svg.contains(&want), "{want} in {svg}");
         assert!(!svg.contains(r#"font-family="sans-serif""#));
+    }
+}
+
+#[cfg(test)]
+mod scale_tests {
+    use super::*;
+    use plotters::prelude::BitMapBackend;
+
+    fn black() -> BackendColor {
+        BackendColor {
+            alpha: 1.0,
+            rgb: (0, 0, 0),
+        }
+    }
+
+    /// Black pixels of a 20 × 20 nominal image drawn at scale 2.
+    fn drawn(f: impl FnOnce(&mut Pixels<BitMapBackend<'_>>)) -> Vec<(u32, u32)> {
+        let mut buf = vec![255u8; 40 * 40 * 3];
+        {
+            let inner = BitMapBackend::with_buffer(&mut buf, (40, 40));
+            let mut px = Pixels::bitmap(inner, (20, 20), 2.0);
+            f(&mut px);
+        }
+        (0..40u32)
+            .flat_map(|y| (0..40u32).map(move |x| (x, y)))
+            .filter(|&(x, y)| buf[((y * 40 + x) * 3) as usize] == 0)
+            .collect()
+    }
+
+    #[test]
+    fn nominal_pixels_become_whole_blocks() {
+        // A one-pixel line from (3, 5) to (6, 5): columns 6..14, rows 10..12.
+        let line = drawn(|p| p.draw_line((3, 5), (6, 5), &black()).unwrap());
+        let want: Vec<_> = (10..12u32)
+            .flat_map(|y| (6..14u32).map(move |x| (x, y)))
+            .collect();
+        assert_eq!(line, want);
+        // A pixel: its 2 × 2 block.
+        let dot = drawn(|p| p.draw_pixel((4, 7), black()).unwrap());
+        assert_eq!(dot, vec![(8, 14), (9, 14), (8, 15), (9, 15)]);
+        // A filled rectangle is half-open, as BitMapBackend's: [2, 4) × [1, 2).
+        let rect = drawn(|p| p.draw_rect((2, 1), (4, 2), &black(), true).unwrap());
+        let want: Vec<_> = (2..4u32)
+            .flat_map(|y| (4..8u32).map(move |x| (x, y)))
+            .collect();
+        assert_eq!(rect, want);
+    }
+
+    #[test]
+    fn widths_and_radii_cover_scale_times_as_much() {
+        let at = |k: f64| Pixels::bitmap(BitMapBackend::with_buffer(&mut [], (0, 0)), (1, 1), k);
+        assert_eq!(at(1.0).width(2), 2);
+        assert_eq!(at(2.0).width(1), 2);
+        assert_eq!(at(2.0).width(2), 5); // covers 6 = 2 × (2 + 1)
+        assert_eq!(at(3.0).width(2), 8);
+        assert_eq!(at(2.0).radius(2), 5); // 11 across = 2 × 5 + 1
+        assert_eq!(at(1.0).radius(3), 3);
     }
 }
