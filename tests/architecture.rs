@@ -156,3 +156,22 @@ fn only_the_cli_and_the_script_diagnostic_write_the_error_prefix() {
         }
     }
 }
+
+/// The integration tests share one helper module: the binary under test
+/// and scratch folders (named by suite and process, so binaries running at
+/// once never collide) come from `tests/common`.
+#[test]
+fn test_suites_take_the_binary_and_scratch_folders_from_tests_common() {
+    for (path, text) in sources("tests") {
+        if path.ends_with("common/mod.rs") || path.ends_with("architecture.rs") {
+            continue;
+        }
+        for word in ["env!(\"CARGO_BIN_EXE_magic\")", "std::env::temp_dir()"] {
+            assert!(
+                !text.contains(word),
+                "{} names `{word}`: use tests/common (MAGIC, magic(), scratch_path, scratch_dir, Scratch)",
+                path.display()
+            );
+        }
+    }
+}

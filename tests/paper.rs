@@ -1,13 +1,14 @@
 //! `magic paper` end to end: every figure is a PNG and both reports show it.
 
+mod common;
+
 use magic::paper::{generate, PaperOptions};
 
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
 
 #[test]
 fn paper_writes_every_figure_and_both_reports() {
-    let dir = std::env::temp_dir().join(format!("magic-paper-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::scratch_path("paper", "paper");
     // The library reports its progress by a callback (the CLI draws the bar).
     let heard = std::sync::Mutex::new(Vec::new());
     let report = magic::paper::generate_with_progress(
@@ -222,8 +223,7 @@ fn paper_writes_every_figure_and_both_reports() {
 fn script_plot_commands_write_files_and_name_themselves_in_errors() {
     use magic::rig::{simulate, SensorKind, TableKind, TrialSpec};
     use magic::script::{Session, SessionOptions};
-    let dir = std::env::temp_dir().join(format!("magic-plotcmd-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::scratch_path("paper", "plotcmd");
     let trial = dir.join("trial");
     let mut spec = TrialSpec::new(SensorKind::Schinc, TableKind::Vert, 0.16, 0.21);
     spec.points = 600;
@@ -285,8 +285,7 @@ fn table1_is_recovered_from_simulated_trials() {
     use magic::paper::incidental_fit::{recover_table1, Part};
     use magic::paper::{run_trial, trials};
     use std::collections::BTreeMap;
-    let dir = std::env::temp_dir().join(format!("magic-table1-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::scratch_path("paper", "table1");
     let mut results = BTreeMap::new();
     for def in trials()
         .into_iter()
@@ -396,8 +395,7 @@ fn report_html_renders_in_a_headless_browser() {
         );
         return;
     };
-    let dir = std::env::temp_dir().join(format!("magic-paper-browser-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::scratch_path("paper", "browser");
     let report = generate(&PaperOptions {
         out_dir: dir.clone(),
         threads: 0,

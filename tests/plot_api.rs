@@ -1,13 +1,13 @@
 //! The plotting API's contract on bad input and on files: errors, not panics;
 //! PNG or SVG by extension; atomic writes; deterministic bytes.
 
+mod common;
+
 use magic::plot::{quick_plot, DelayBar, Figure, PlotError, RefLine, Series};
 use std::path::PathBuf;
 
 fn scratch_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("magic-plot-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("plot", name)
 }
 
 fn simple() -> Figure {

@@ -62,6 +62,7 @@ message_from!(
     crate::armfit::ArmfitError,
     crate::io::IoError,
     crate::plot::PlotError,
+    crate::paper::PaperError,
 );
 
 pub type CliResult<T = ()> = Result<T, CliError>;

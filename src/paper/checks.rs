@@ -186,8 +186,8 @@ pub fn memo_checks(
         ("incidental_roll_amp", "roll β", 0.61, None),
         ("incidental_pitch_amp", "pitch γ", 0.12, Some(0.15)),
     ] {
-        let (ours, source) = amp_of(angle)
-            .ok_or_else(|| format!("paper: §6 needs the recovered {angle} amplitude"))?;
+        let (ours, source) =
+            amp_of(angle).ok_or_else(|| format!("§6 needs the recovered {angle} amplitude"))?;
         let mut pass = (ours - memo).abs() <= tol;
         let mut memo_text = format!("{memo:.2}° (Table 1)");
         if let Some(l) = laser {

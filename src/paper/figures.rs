@@ -96,7 +96,7 @@ pub(super) fn get<'a>(
 ) -> Result<&'a TrialResult, String> {
     trials
         .get(key)
-        .ok_or_else(|| format!("paper: trial {key} is missing"))
+        .ok_or_else(|| format!("trial {key} is missing"))
 }
 
 /// The arm frequency armfit measured, Hz (ω0 / 2π).
@@ -388,7 +388,7 @@ pub fn spectrum_of(t: &TrialResult, n: i64) -> Result<Spectrum, String> {
         WELCH_SEGMENT,
         WELCH_OVERLAP,
     )
-    .map_err(|e| format!("paper: spectrum of frame {n} of {}: {e}", t.def.key))
+    .map_err(|e| format!("spectrum of frame {n} of {}: {e}", t.def.key))
 }
 
 /// PSD bins up to `max_hz`, with positive values only (log axis).
@@ -515,14 +515,14 @@ pub fn schaevitz_row(
     let &(key, memo_gain, memo_delay_s, memo_observed_gain) = SCHAEVITZ_MEMO
         .iter()
         .find(|(k, _, _, _)| *k == key)
-        .ok_or_else(|| format!("paper: {key} is not a Schaevitz inclinometer trial"))?;
+        .ok_or_else(|| format!("{key} is not a Schaevitz inclinometer trial"))?;
     let osc = schaevitz_oscillator();
     let t = get(trials, key)?;
     let f = t.def.table_hz;
     let start = t.x.first().copied().unwrap_or(0.0);
     let fit = |n: i64| {
         fit_sine(t.require(n)?, SAMPLE_HZ, start, f)
-            .map_err(|e| format!("paper: sine fit of frame {n} of {key}: {e}"))
+            .map_err(|e| format!("sine fit of frame {n} of {key}: {e}"))
     };
     let m = fit(51)?;
     let e = fit(40)?;
@@ -750,7 +750,7 @@ pub fn figure_trials(number: u32) -> Result<&'static [&'static str], String> {
 
 fn figure_def(number: u32) -> Result<&'static FigureDef, String> {
     FIGURES.iter().find(|d| d.number == number).ok_or_else(|| {
-        format!("paper: Figure {number} is not one of the memo's data plots (5, 7-17, 19-30)")
+        format!("Figure {number} is not one of the memo's data plots (5, 7-17, 19-30)")
     })
 }
 
@@ -1082,7 +1082,7 @@ fn figure_20(
         let rate_peaks = named_peaks(&rate, t);
         let sr = rate
             .scaled_below(0.132, 1000.0)
-            .map_err(|e| format!("paper: Figure 20: {e}"))?;
+            .map_err(|e| format!("Figure 20: {e}"))?;
         let sa = spectrum_of(t, 27)?;
         let (fr, pr) = psd_series(&sr, 1.0);
         let (fa, pa) = psd_series(&sa, 1.0);

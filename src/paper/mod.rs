@@ -160,7 +160,7 @@ impl TrialResult {
         match self.frames.get(&n) {
             Some(v) if v.len() == self.x.len() => Ok(v),
             _ => Err(format!(
-                "paper: trial {} has no frame {n} over its point range",
+                "trial {} has no frame {n} over its point range",
                 self.def.key
             )),
         }
@@ -175,7 +175,7 @@ impl TrialResult {
                 let p = (x * crate::memo::SAMPLE_HZ).round() as usize;
                 p.checked_sub(1)
                     .and_then(|k| self.truth.get(k))
-                    .ok_or_else(|| format!("paper: trial {}: no truth row for {x} s", self.def.key))
+                    .ok_or_else(|| format!("trial {}: no truth row for {x} s", self.def.key))
             })
             .collect()
     }
@@ -186,31 +186,74 @@ const KEPT_FRAMES: &[i64] = &[
     1, 2, 6, 7, 9, 17, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 47, 51, 52, 53, 54, 56,
 ];
 
+/// Why the paper could not be made. Each names the trial, the figure or
+/// the step that failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PaperError {
+    #[error("paper: --scale: {0}")]
+    Scale(#[source] crate::plot::PlotError),
+    #[error("paper: cannot create '{}': {source}", path.display())]
+    CreateOut {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("paper: cannot start the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+    /// One of the memo's trials: simulating, writing, fitting or analysing it.
+    #[error("paper: trial {key}, {step}: {message}")]
+    Trial {
+        key: &'static str,
+        step: String,
+        message: String,
+    },
+    #[error("paper: {0}")]
+    Figures(String),
+    #[error("paper: Figure {number}: {message}")]
+    Figure { number: u32, message: String },
+    /// Table 1's fit, the §6 checks, or writing report.md and report.html.
+    #[error("paper: {0}")]
+    Report(String),
+}
+
 /// Simulates, fits and analyses one trial.
-pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, String> {
+pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, PaperError> {
+    let failed = |step: &str| {
+        let step = step.to_string();
+        move |e: &dyn std::fmt::Display| PaperError::Trial {
+            key: def.key,
+            step,
+            message: e.to_string(),
+        }
+    };
     let dir = trials_dir.join(def.key);
     let mut spec = TrialSpec::new(def.sensor, def.table, def.arm_hz, def.table_hz);
     spec.amplitude_deg = def.amplitude_deg;
     spec.seed = def.seed;
-    let trial = crate::rig::simulate_in_memory(&spec)
-        .map_err(|e| format!("paper: simulating {}: {e}", def.key))?;
+    let trial = crate::rig::simulate_in_memory(&spec).map_err(|e| failed("simulating")(&e))?;
     trial
         .write(&dir, true)
-        .map_err(|e| format!("paper: writing trial {}: {e}", def.key))?;
-    let fit = crate::armfit::armfit_folder(&dir)
-        .map_err(|e| format!("paper: armfit of {}: {e}", def.key))?;
+        .map_err(|e| failed("writing its folder")(&e))?;
+    let fit = crate::armfit::armfit_folder(&dir).map_err(|e| failed("armfit")(&e))?;
     let mut session = Session::new(SessionOptions {
         data_dir: dir.clone(),
         out_dir: dir.join("out"),
         ..Default::default()
     })
-    .map_err(|e| format!("paper: {}: {e}", def.key))?;
+    .map_err(|e| failed("starting a session")(&e.message))?;
     let plate = if def.table == TableKind::Horiz { 1 } else { 0 };
     session.set_var("plate", rhai::Dynamic::from_int(plate));
     let label = format!("examples/{}.rhai", def.script);
     let value = session
         .run_source(&label, example_source(def.sensor))
-        .map_err(|e| format!("paper: {label} on {}: {e}", def.key))?;
+        .map_err(|e| {
+            // One line: the diagnostic's message and place, not its excerpt.
+            let place = e.location.as_ref().map(|l| format!(" (at {l})"));
+            failed(&format!("running {label}"))(&format!(
+                "{}{}",
+                e.message,
+                place.unwrap_or_default()
+            ))
+        })?;
     let mut summary = Vec::new();
     if let Some(map) = value.try_cast::<rhai::Map>() {
         for (k, v) in map {
@@ -236,7 +279,9 @@ pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, Strin
         }
     }
     if x.is_empty() {
-        return Err(format!("paper: {} left no frames over {range}", def.key));
+        return Err(failed("reading its frames")(&format!(
+            "the script left no frames over {range}"
+        )));
     }
     Ok(TrialResult {
         def: *def,
@@ -298,7 +343,7 @@ fn parallel<T: Sync, R: Send>(
 }
 
 /// [`generate_with_progress`] without a progress display.
-pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
+pub fn generate(options: &PaperOptions) -> Result<PaperReport, PaperError> {
     generate_with_progress(options, &|_| {})
 }
 
@@ -307,13 +352,15 @@ pub fn generate(options: &PaperOptions) -> Result<PaperReport, String> {
 pub fn generate_with_progress(
     options: &PaperOptions,
     on_progress: &(dyn Fn(Progress) + Sync),
-) -> Result<PaperReport, String> {
+) -> Result<PaperReport, PaperError> {
     let started = Instant::now();
     // Refused before anything is simulated or written.
-    crate::plot::check_scale(options.scale, (1, 1)).map_err(|e| format!("paper: --scale: {e}"))?;
+    crate::plot::check_scale(options.scale, (1, 1)).map_err(PaperError::Scale)?;
     let out = &options.out_dir;
-    std::fs::create_dir_all(out)
-        .map_err(|e| format!("paper: cannot create '{}': {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|source| PaperError::CreateOut {
+        path: out.clone(),
+        source,
+    })?;
     let trials_dir = out.join("trials");
     let threads = if options.threads == 0 {
         std::thread::available_parallelism().map_or(2, |n| n.get())
@@ -324,8 +371,7 @@ pub fn generate_with_progress(
     let n_figures = figures::FIGURES.len();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
-        .build()
-        .map_err(|e| format!("paper: cannot start the worker threads: {e}"))?;
+        .build()?;
     let total = defs.len() + n_figures + 1;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let step = |stage: &'static str| {
@@ -350,7 +396,7 @@ pub fn generate_with_progress(
         trials.insert(r.def.key, r);
     }
 
-    let mut specs = figures::build_all(&trials)?;
+    let mut specs = figures::build_all(&trials).map_err(PaperError::Figures)?;
     if options.residuals {
         for spec in &mut specs {
             if let Some(with) = spec.with_residual_panel() {
@@ -398,15 +444,16 @@ pub fn generate_with_progress(
     let mut figure_times = Vec::new();
     let mut images = Vec::new();
     for (number, path, r, t) in rendered {
-        let bytes = r.map_err(|e| format!("paper: Figure {number}: {e}"))?;
+        let bytes = r.map_err(|message| PaperError::Figure { number, message })?;
         figures_out.push((number, path));
         figure_times.push(t);
         images.push(bytes);
     }
 
-    let incidental = incidental_fit::recover_table1(&trials)?;
-    let checks = checks::memo_checks(&trials, &incidental)?;
-    let (md, html) = report::write(out, &specs, &images, &trials, &incidental, &checks)?;
+    let incidental = incidental_fit::recover_table1(&trials).map_err(PaperError::Report)?;
+    let checks = checks::memo_checks(&trials, &incidental).map_err(PaperError::Report)?;
+    let (md, html) = report::write(out, &specs, &images, &trials, &incidental, &checks)
+        .map_err(PaperError::Report)?;
     step("writing reports");
     Ok(PaperReport {
         figures: figures_out,
@@ -436,6 +483,8 @@ mod tests {
                 ..PaperOptions::default()
             })
             .unwrap_err();
+            assert!(matches!(err, PaperError::Scale(_)), "{err}");
+            let err = err.to_string();
             assert!(
                 err.contains("--scale") && err.contains("from 1 to 8"),
                 "{err}"

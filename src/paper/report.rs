@@ -336,13 +336,13 @@ pub fn write(
     md_table(&mut md, &CHECK_HEADER, &chk_rows);
     let md_path = out.join("report.md");
     crate::io::atomic::write(&md_path, md.as_bytes())
-        .map_err(|e| format!("paper: writing report.md: {e}"))?;
+        .map_err(|e| format!("writing report.md: {e}"))?;
 
     // HTML: report.md rendered by pulldown-cmark, each figure inlined.
     let html = markdown_to_html(&md, specs, images);
     let html_path = out.join("report.html");
     crate::io::atomic::write(&html_path, html.as_bytes())
-        .map_err(|e| format!("paper: writing report.html: {e}"))?;
+        .map_err(|e| format!("writing report.html: {e}"))?;
     Ok((md_path, html_path))
 }
 
