@@ -137,9 +137,28 @@ pub fn push_f64(out: &mut Vec<u8>, v: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
-    let Some(e) = text.iter().position(|&b| b == b'e') else {
+    // zmij writes the plain form when the leading digit's power of ten is
+    // -5 to 15, so always for 1e-4 <= |v| < 1e15 (most values): there only
+    // the ".0" of a whole number differs from Display, and no exponent
+    // needs looking for (the scan for one took as long as the layout).
+    let plain = (1e-4..1e15).contains(&v.abs());
+    // An exponent is `e`, a sign for negative ones, and 1 to 3 digits: its
+    // `e` is among the last five bytes.
+    let tail = text.len().saturating_sub(5);
+    let exponent = if plain {
+        None
+    } else {
+        text[tail..]
+            .iter()
+            .position(|&b| b == b'e')
+            .map(|i| tail + i)
+    };
+    let Some(e) = exponent else {
         // Plain form: only the ".0" of a whole number differs.
-        let text = text.strip_suffix(b".0").unwrap_or(text);
+        let text = match text {
+            [whole @ .., b'.', b'0'] => whole,
+            _ => text,
+        };
         out.extend_from_slice(text);
         return;
     };
@@ -278,6 +297,17 @@ mod tests {
             100.0,
             4092.0,
             1.5e-3,
+            // Either side of the plain-form fast path's bounds.
+            1e-4,
+            -1e-4,
+            9.999999999999999e-5,
+            0.00010000000000000002,
+            1.0000000000000001e-5,
+            9.999999999999999e-6,
+            999999999999999.9,
+            -999999999999999.9,
+            1e15 + 1.0,
+            9999999999999998.0,
         ];
         for v in tricky {
             assert!(!check(v), "{v}");

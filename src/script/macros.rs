@@ -240,9 +240,20 @@ fn strip_error(rendered: String) -> String {
 /// a variable another macro uses (`a`, `thetafr`) would break that macro with
 /// a baffling syntax error. Refuse it at load time, naming both places.
 fn check_names_are_not_variables(defs: &[MacroDef]) -> Result<(), MacroError> {
+    // Built-in against built-in is fixed when magic is built and checked by
+    // a test (`the_built_in_macros_use_no_macro_name_as_a_variable`): only
+    // pairs with a user macro are scanned here (scanning every built-in at
+    // each start was a ninth of an empty run's instructions).
+    let any_user = defs.iter().any(|d| !d.builtin);
     for other in defs {
+        if other.builtin && !any_user {
+            continue;
+        }
         let words = super::scan::words_not_called(&other.text);
         for def in defs {
+            if other.builtin && def.builtin {
+                continue;
+            }
             if let Some(line) = words.get(def.name.as_str()) {
                 return Err(MacroError::NameIsAVariable {
                     origin: def.origin.clone(),
@@ -277,6 +288,28 @@ fn stem(path: &Path) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_built_in_macros_use_no_macro_name_as_a_variable() {
+        // The load skips built-in against built-in; check them all here, as
+        // a user's would be (and the check still refuses a clash).
+        let mut defs: Vec<MacroDef> = BUILTIN
+            .iter()
+            .map(|(name, text)| {
+                let mut def =
+                    parse(name, format!("macros/{name}.rhai"), text.to_string(), true).unwrap();
+                def.builtin = false;
+                def
+            })
+            .collect();
+        assert!(check_names_are_not_variables(&defs).is_ok());
+        let clash = defs.iter().position(|d| d.name == "fseries").unwrap();
+        defs[clash].name = "thetafr".into();
+        assert!(matches!(
+            check_names_are_not_variables(&defs),
+            Err(MacroError::NameIsAVariable { .. })
+        ));
+    }
 
     #[test]
     fn the_macros_folder_and_the_built_in_list_agree() {
