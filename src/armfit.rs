@@ -300,29 +300,36 @@ pub fn fit_counts_within(
     };
     // The design matrix chunk by chunk; nalgebra's matrix products form the
     // normal equations (much faster than summing outer products point by point).
+    // It is built transposed (nalgebra stores columns, so each point's row of
+    // the design is one contiguous column of its transpose), then turned.
     let design_chunk = |rows: &[usize]| {
-        let mut design = DMatrix::<f64>::zeros(rows.len(), unknowns);
+        let mut design_t = DMatrix::<f64>::zeros(unknowns, rows.len());
         let mut times = DVector::<f64>::zeros(rows.len());
-        let mut row = vec![0.0; unknowns];
-        for (r, &i) in rows.iter().enumerate() {
-            features(unwrapped[i], &mut row);
-            for (j, &v) in row.iter().enumerate() {
-                design[(r, j)] = v;
-            }
-            times[r] = i as f64 / SAMPLE_HZ;
+        for ((&i, mut column), t) in rows
+            .iter()
+            .zip(design_t.column_iter_mut())
+            .zip(times.iter_mut())
+        {
+            features(unwrapped[i], column.as_mut_slice());
+            *t = i as f64 / SAMPLE_HZ;
         }
-        (design, times)
+        (design_t.transpose(), design_t, times)
     };
     let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
     let mut rhs = DVector::<f64>::zeros(unknowns);
+    // A record of one chunk (every trial of the memo's length) keeps its
+    // design for the residual below, rather than building it again.
+    let mut kept = None;
     for rows in used.chunks(FIT_CHUNK) {
         budget.check_time().map_err(over_time)?;
-        let (design, times) = design_chunk(rows);
+        let (design, design_t, times) = design_chunk(rows);
         // `transpose() *` goes through nalgebra's blocked gemm; `tr_mul` would
         // take one dot product per entry and is several times slower here.
-        let design_t = design.transpose();
         normal += &design_t * &design;
         rhs += &design_t * &times;
+        if used.len() <= FIT_CHUNK {
+            kept = Some((design, times));
+        }
     }
     let coef = normal
         .cholesky()
@@ -333,10 +340,14 @@ pub fn fit_counts_within(
         return Err(ArmfitError::Singular { path });
     }
     let mut sum_sq = 0.0;
-    for rows in used.chunks(FIT_CHUNK) {
-        budget.check_time().map_err(over_time)?;
-        let (design, times) = design_chunk(rows);
+    if let Some((design, times)) = kept {
         sum_sq += (&times - &design * &coef).norm_squared();
+    } else {
+        for rows in used.chunks(FIT_CHUNK) {
+            budget.check_time().map_err(over_time)?;
+            let (design, _, times) = design_chunk(rows);
+            sum_sq += (&times - &design * &coef).norm_squared();
+        }
     }
     // A time misfit δt is an angle misfit ω δt.
     let residual_deg = (sum_sq / used.len() as f64).sqrt() / seconds_per_rad * 180.0 / PI;

@@ -16,7 +16,11 @@ pub struct ArmSpeedLaw {
 impl ArmSpeedLaw {
     /// The bracketed factor of Eq. 6 and its θ-derivative, f(θ) and f'(θ).
     pub fn speed_factor(&self, theta_rad: f64) -> (f64, f64) {
-        let (s1, c1) = theta_rad.sin_cos();
+        self.speed_factor_from(theta_rad.sin_cos())
+    }
+
+    /// [`ArmSpeedLaw::speed_factor`] from (sin θ, cos θ) already known.
+    fn speed_factor_from(&self, (s1, c1): (f64, f64)) -> (f64, f64) {
         let (mut sn, mut cn) = (s1, c1);
         let mut factor = 1.0;
         let mut slope = 0.0;
@@ -50,7 +54,14 @@ impl ArmSpeedLaw {
 
     /// (ω, θ̈ = ω dω/dθ), exact.
     pub fn omega_and_acceleration(&self, theta_rad: f64) -> (f64, f64) {
-        let (factor, slope) = self.speed_factor(theta_rad);
+        self.omega_and_acceleration_from(theta_rad.sin_cos())
+    }
+
+    /// [`ArmSpeedLaw::omega_and_acceleration`] from (sin θ, cos θ) already
+    /// known: the simulation needs them for the kinematics too, and one
+    /// `sin_cos` of the same θ gives the same bits.
+    pub fn omega_and_acceleration_from(&self, sin_cos_theta: (f64, f64)) -> (f64, f64) {
+        let (factor, slope) = self.speed_factor_from(sin_cos_theta);
         let w0sq = self.omega0_rad_s * self.omega0_rad_s;
         (self.omega0_rad_s * factor, w0sq * factor * slope)
     }

@@ -362,7 +362,9 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
             budget.check_time()?;
         }
         let t_s = (step as f64 - preroll_steps as f64) * step_s;
-        let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration(theta_rad);
+        // sin θ and cos θ once, for the speed law and the kinematics.
+        let sin_cos_theta = theta_rad.sin_cos();
+        let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration_from(sin_cos_theta);
         let (phi_rad, phi_rate_rad_s, phi_accel_rad_s2) = table.angle_rate_acceleration(t_s);
         let after_preroll = step >= preroll_steps;
         let rig_sample = after_preroll
@@ -388,7 +390,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
             // A rig at rest repeats its state: the same motion, computed once.
             let fresh = !matches!(&cached, Some((s, _, _)) if *s == state);
             if fresh {
-                let motion = geometry.motion(&state);
+                let motion = geometry.motion_from(&state, sin_cos_theta);
                 let inputs = maker.inputs(&motion);
                 cached = Some((state, motion, inputs));
             }

@@ -164,6 +164,12 @@ impl RigGeometry {
 
     /// The sensor's exact motion for the given shaft state.
     pub fn motion(&self, state: &ShaftState) -> SensorMotion {
+        self.motion_from(state, state.theta_rad.sin_cos())
+    }
+
+    /// [`RigGeometry::motion`] with (sin θ, cos θ) of `state.theta_rad`
+    /// already known (the simulation has them from the arm's speed law).
+    pub fn motion_from(&self, state: &ShaftState, (s, c): (f64, f64)) -> SensorMotion {
         let inc = &self.incidental;
         let theta = state.theta_rad;
         // Angles of B = Rz(ψa) Rx(ψb) Ry(ψc) and their θ-derivatives.
@@ -192,7 +198,6 @@ impl RigGeometry {
             psi_a,
             apply([b0, b1, b2], psi_b, apply([c0, c1, c2], psi_c, r)),
         );
-        let (s, c) = theta.sin_cos();
         let radius = self.radius_m;
         let position_m = Vector3::new(0.0, radius * s, radius * c) + offset[0];
         let dp = Vector3::new(0.0, radius * c, -radius * s) + offset[1];

@@ -140,7 +140,9 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
     let mut theta_rad = theta_start_rad;
     for step in 0..total_steps {
         let t_s = (step as f64 - preroll_steps as f64) * step_s;
-        let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration(theta_rad);
+        // sin θ and cos θ once, for the speed law and the kinematics.
+        let sin_cos_theta = theta_rad.sin_cos();
+        let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration_from(sin_cos_theta);
         let (phi_rad, phi_rate_rad_s, phi_accel_rad_s2) = table.angle_rate_acceleration(t_s);
         let state = ShaftState {
             theta_rad,
@@ -150,7 +152,7 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
             phi_rate_rad_s,
             phi_accel_rad_s2,
         };
-        let motion = geometry.motion(&state);
+        let motion = geometry.motion_from(&state, sin_cos_theta);
         analog[0] = phi_rad.to_degrees();
         sensor.step(&motion, &mut analog[1..]);
         for (value, filter) in analog.iter_mut().zip(filters.iter_mut()) {
