@@ -639,7 +639,8 @@ impl Workspace {
         let range = self.range;
         let budget = self.budget;
         let mut buf = self.take_buffer();
-        buf.resize(range.len(), 0.0);
+        let before = buf.len();
+        buf.resize(before + range.len(), 0.0);
         let mut stack = vec![[0.0; CHUNK]; program.depth.max(1)];
         let mut trig = vec![[[0.0; CHUNK]; 2]; program.trig.len()];
         let mut bad = false;
@@ -649,7 +650,7 @@ impl Workspace {
                 .iter()
                 .map(|&f| self.values(COMMAND, f as i64).expect("checked"))
                 .collect();
-            for (c, out) in buf.chunks_mut(CHUNK).enumerate() {
+            for (c, out) in buf[before..].chunks_mut(CHUNK).enumerate() {
                 if c % 256 == 255 {
                     if let Err(source) = budget.check_time() {
                         drop(sources);
@@ -673,12 +674,15 @@ impl Workspace {
         }
         drop(sources);
         if bad {
-            let i = buf.iter().position(|v| !v.is_finite()).expect("one is not");
+            let i = buf[before..]
+                .iter()
+                .position(|v| !v.is_finite())
+                .expect("one is not");
             let point: Vec<f64> = frames
                 .iter()
                 .map(|&f| self.values(COMMAND, f as i64).expect("checked")[i])
                 .collect();
-            let value = buf[i];
+            let value = buf[before + i];
             self.give_buffer(buf);
             let what = match program.first_bad_column(&point) {
                 Some((column, v)) => {

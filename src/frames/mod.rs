@@ -501,10 +501,16 @@ impl Workspace {
         Ok(())
     }
 
-    /// A cleared result buffer from the pool, with room for the range.
+    /// A result buffer from the pool: placeholders for the points before
+    /// the range, and room for the range.
     pub(crate) fn take_buffer(&mut self) -> Vec<f64> {
         let mut buf = self.scratch.pop().unwrap_or_default();
         buf.clear();
+        // The points before the range come first (placeholders, filled from
+        // the destination when the buffer is stored), so that a destination
+        // ending at the range's end can take the buffer by a swap even when
+        // the range starts past point 1 (accs works over points 3 to num).
+        buf.resize(self.range.first - 1, 0.0);
         buf.reserve(self.range.len());
         buf
     }
@@ -516,10 +522,12 @@ impl Workspace {
         }
     }
 
-    /// Stores a result buffer already checked finite (`finite` false: the
-    /// check is still to do) as frame `dest` over the range: a destination
-    /// of exactly the range's length starting at point 1 takes the buffer
-    /// itself (its old values become scratch), any other is copied into.
+    /// Stores a result buffer (from [`Workspace::take_buffer`]: the points
+    /// before the range, then the range's values) already checked finite
+    /// (`checked` false: the check is still to do) as frame `dest` over the
+    /// range: a destination ending at the range's end takes the buffer
+    /// itself, its points before the range copied in (its old values become
+    /// scratch); a longer one is copied into.
     /// On error the destination is unchanged and the buffer goes back to
     /// the pool.
     pub(crate) fn store_buffer(
@@ -531,9 +539,10 @@ impl Workspace {
         checked: bool,
         why: &'static str,
     ) -> FrameResult<()> {
-        debug_assert_eq!(buf.len(), self.range.len());
+        let before = self.range.first - 1;
+        debug_assert_eq!(buf.len(), before + self.range.len());
         if !checked {
-            if let Err(e) = self.check_finite(command, dest, &buf, why) {
+            if let Err(e) = self.check_finite(command, dest, &buf[before..], why) {
                 self.give_buffer(buf);
                 return Err(e);
             }
@@ -545,10 +554,11 @@ impl Workspace {
         }
         let frame = self.frames[dest].as_mut().expect("made");
         frame.written_by = command;
-        if range.first == 1 && frame.values.len() == range.last {
+        if frame.values.len() == range.last {
+            buf[..before].copy_from_slice(&frame.values[..before]);
             std::mem::swap(&mut frame.values, &mut buf);
         } else {
-            frame.values[range.indices()].copy_from_slice(&buf);
+            frame.values[range.indices()].copy_from_slice(&buf[before..]);
         }
         self.give_buffer(buf);
         Ok(())

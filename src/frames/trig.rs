@@ -38,10 +38,16 @@ impl Workspace {
         let dest = super::frame_number(command, dest)?;
         self.source(command, src)?;
         let (mut sines, mut cosines) = (self.take_buffer(), self.take_buffer());
+        let before = sines.len();
         let values = self.values(command, src).expect("checked");
-        sines.resize(values.len(), 0.0);
-        cosines.resize(values.len(), 0.0);
-        sin_cos(values, to_radians(degrees), &mut sines, &mut cosines);
+        sines.resize(before + values.len(), 0.0);
+        cosines.resize(before + values.len(), 0.0);
+        sin_cos(
+            values,
+            to_radians(degrees),
+            &mut sines[before..],
+            &mut cosines[before..],
+        );
         let (keep, spare) = if cos {
             (cosines, sines)
         } else {
@@ -63,12 +69,18 @@ impl Workspace {
         self.source(command, src)?;
         let mut sines = self.take_buffer();
         let mut cosines = self.take_buffer();
+        let before = sines.len();
         let values = self.values(command, src).expect("checked");
-        sines.resize(values.len(), 0.0);
-        cosines.resize(values.len(), 0.0);
-        sin_cos(values, to_radians(degrees), &mut sines, &mut cosines);
-        self.check_finite(command, dsin, &sines, IMPOSSIBLE)?;
-        self.check_finite(command, dcos, &cosines, IMPOSSIBLE)?;
+        sines.resize(before + values.len(), 0.0);
+        cosines.resize(before + values.len(), 0.0);
+        sin_cos(
+            values,
+            to_radians(degrees),
+            &mut sines[before..],
+            &mut cosines[before..],
+        );
+        self.check_finite(command, dsin, &sines[before..], IMPOSSIBLE)?;
+        self.check_finite(command, dcos, &cosines[before..], IMPOSSIBLE)?;
         self.check_growth(command, &[dsin, dcos])?;
         self.store_buffer(command, src, dsin, sines, true, IMPOSSIBLE)?;
         self.store_buffer(command, src, dcos, cosines, true, IMPOSSIBLE)
@@ -103,11 +115,12 @@ impl Workspace {
         }
         self.source(command, src)?;
         let mut buf = self.take_buffer();
+        let before = buf.len();
         let values = self.values(command, src).expect("checked");
-        buf.resize(values.len(), 0.0);
+        buf.resize(before + values.len(), 0.0);
         let (mut s1, mut c1) = ([0.0; CHUNK], [0.0; CHUNK]);
         let (mut s, mut c) = ([0.0; CHUNK], [0.0; CHUNK]);
-        for (x, out) in values.chunks(CHUNK).zip(buf.chunks_mut(CHUNK)) {
+        for (x, out) in values.chunks(CHUNK).zip(buf[before..].chunks_mut(CHUNK)) {
             let n = x.len();
             let (s1, c1) = (&mut s1[..n], &mut c1[..n]);
             let (s, c) = (&mut s[..n], &mut c[..n]);
