@@ -153,6 +153,11 @@ pub fn run(args: RunArgs) -> CliResult {
                 .map_err(|e| format!("--dump: {e}"))?;
         }
     }
+    // The process ends next: freeing the engine, the macros and the frames
+    // piece by piece is about 4 % of a short run's instructions, and the
+    // system takes the memory back at once. Nothing here needs its drop:
+    // every file was written whole by the atomic writer already.
+    std::mem::forget(session);
     Ok(())
 }
 
