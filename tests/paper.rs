@@ -408,8 +408,9 @@ fn report_html_renders_in_a_headless_browser() {
     // A fresh profile, and no background networking: the machine's network
     // is closed and Chromium would otherwise retry its services at start.
     let profile_arg = format!("--user-data-dir={}", dir.join("profile").display());
-    let dom = std::process::Command::new(&browser)
-        .args([
+    let chromium = || {
+        let mut cmd = std::process::Command::new(&browser);
+        cmd.args([
             "--headless",
             "--no-sandbox",
             "--disable-gpu",
@@ -419,9 +420,11 @@ fn report_html_renders_in_a_headless_browser() {
             "--disable-component-update",
             "--disable-sync",
             &profile_arg,
-            "--dump-dom",
-            &url,
-        ])
+        ]);
+        cmd
+    };
+    let dom = chromium()
+        .args(["--dump-dom", &url])
         .output()
         .expect("the browser runs");
     let dom = String::from_utf8_lossy(&dom.stdout);
@@ -437,17 +440,8 @@ fn report_html_renders_in_a_headless_browser() {
     assert!(dom.matches("<table>").count() >= 3, "the report's tables");
     let screenshot = |page: &std::path::Path, name: &str| {
         let shot = dir.join(name);
-        let status = std::process::Command::new(&browser)
+        let status = chromium()
             .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-quic",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                &profile_arg,
                 "--window-size=1100,2400",
                 &format!("--screenshot={}", shot.display()),
                 &format!("file://{}", page.display()),

@@ -36,6 +36,24 @@ impl Workspace {
         cos: bool,
     ) -> FrameResult<()> {
         let dest = super::frame_number(command, dest)?;
+        let (sines, cosines) = self.sines_and_cosines(command, src, degrees)?;
+        let (keep, spare) = if cos {
+            (cosines, sines)
+        } else {
+            (sines, cosines)
+        };
+        self.give_buffer(spare);
+        self.store_buffer(command, src, dest, keep, false, IMPOSSIBLE)
+    }
+
+    /// sin S and cos S over the range, in two scratch buffers laid out as
+    /// `store_buffer` takes them (the points before the range first).
+    fn sines_and_cosines(
+        &mut self,
+        command: &'static str,
+        src: i64,
+        degrees: bool,
+    ) -> FrameResult<(Vec<f64>, Vec<f64>)> {
         self.source(command, src)?;
         let (mut sines, mut cosines) = (self.take_buffer(), self.take_buffer());
         let before = sines.len();
@@ -48,13 +66,7 @@ impl Workspace {
             &mut sines[before..],
             &mut cosines[before..],
         );
-        let (keep, spare) = if cos {
-            (cosines, sines)
-        } else {
-            (sines, cosines)
-        };
-        self.give_buffer(spare);
-        self.store_buffer(command, src, dest, keep, false, IMPOSSIBLE)
+        Ok((sines, cosines))
     }
 
     /// `sincosfr S Ds Dc deg`: Ds = sin S and Dc = cos S in one pass (an
@@ -66,19 +78,8 @@ impl Workspace {
         let command = "sincosfr";
         let dsin = super::frame_number(command, dsin)?;
         let dcos = super::frame_number(command, dcos)?;
-        self.source(command, src)?;
-        let mut sines = self.take_buffer();
-        let mut cosines = self.take_buffer();
-        let before = sines.len();
-        let values = self.values(command, src).expect("checked");
-        sines.resize(before + values.len(), 0.0);
-        cosines.resize(before + values.len(), 0.0);
-        sin_cos(
-            values,
-            to_radians(degrees),
-            &mut sines[before..],
-            &mut cosines[before..],
-        );
+        let (sines, cosines) = self.sines_and_cosines(command, src, degrees)?;
+        let before = self.range().first - 1;
         self.check_finite(command, dsin, &sines[before..], IMPOSSIBLE)?;
         self.check_finite(command, dcos, &cosines[before..], IMPOSSIBLE)?;
         self.check_growth(command, &[dsin, dcos])?;

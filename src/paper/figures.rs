@@ -629,17 +629,44 @@ pub const FIGURES: [FigureDef; 24] = [
     FigureDef {
         number: 7,
         trials: &["gyro_h"],
-        build: figure_07,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                56,
+                30,
+                "Vertical specific force, gyro-stabilised package on the yawing table",
+                "Vertical specific force (m/s²)",
+            ))
+        },
     },
     FigureDef {
         number: 8,
         trials: &["gyro_h"],
-        build: figure_08,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                53,
+                27,
+                "Fore-aft acceleration, gyro package, yawing table",
+                "Fore-aft acceleration (m/s²)",
+            ))
+        },
     },
     FigureDef {
         number: 9,
         trials: &["gyro_h"],
-        build: figure_09,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                54,
+                26,
+                "Lateral acceleration, gyro package, yawing table",
+                "Lateral acceleration (m/s²)",
+            ))
+        },
     },
     FigureDef {
         number: 10,
@@ -649,27 +676,72 @@ pub const FIGURES: [FigureDef; 24] = [
     FigureDef {
         number: 11,
         trials: &["gyro_h"],
-        build: figure_11,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                51,
+                28,
+                "Pitch, gyro package, yawing table",
+                "Pitch (°)",
+            ))
+        },
     },
     FigureDef {
         number: 12,
         trials: &["gyro_h"],
-        build: figure_12,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                52,
+                29,
+                "Roll, gyro package, yawing table",
+                "Roll (°)",
+            ))
+        },
     },
     FigureDef {
         number: 13,
         trials: &["gyro_v"],
-        build: figure_13,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                56,
+                30,
+                "Vertical specific force, gyro package on the pitching table",
+                "Vertical specific force (m/s²)",
+            ))
+        },
     },
     FigureDef {
         number: 14,
         trials: &["gyro_v"],
-        build: figure_14,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                53,
+                34,
+                "Fore-aft acceleration, gyro package, pitching table",
+                "Fore-aft acceleration (m/s²)",
+            ))
+        },
     },
     FigureDef {
         number: 15,
         trials: &["gyro_v"],
-        build: figure_15,
+        build: |number, t, _| {
+            Ok(compare(
+                number,
+                t,
+                51,
+                6,
+                "Pitch, gyro package, pitching table (calculated: φ + γ)",
+                "Pitch (°)",
+            ))
+        },
     },
     FigureDef {
         number: 16,
@@ -699,12 +771,12 @@ pub const FIGURES: [FigureDef; 24] = [
     FigureDef {
         number: 22,
         trials: &["humino_012"],
-        build: figure_22_23,
+        build: |number, t, _| Ok(inclinometer(number, t, "Humphrey inclinometer", None)),
     },
     FigureDef {
         number: 23,
         trials: &["humino_030"],
-        build: figure_22_23,
+        build: |number, t, _| Ok(inclinometer(number, t, "Humphrey inclinometer", None)),
     },
     FigureDef {
         number: 24,
@@ -724,12 +796,12 @@ pub const FIGURES: [FigureDef; 24] = [
     FigureDef {
         number: 27,
         trials: &["schacc_h_031"],
-        build: figure_27_28,
+        build: SCHAEVITZ_ACCELEROMETER_YAWING,
     },
     FigureDef {
         number: 28,
         trials: &["schacc_h_020"],
-        build: figure_27_28,
+        build: SCHAEVITZ_ACCELEROMETER_YAWING,
     },
     FigureDef {
         number: 29,
@@ -742,6 +814,19 @@ pub const FIGURES: [FigureDef; 24] = [
         build: figure_29_30,
     },
 ];
+
+/// Figures 27 and 28: the Schaevitz accelerometer on the yawing table,
+/// strapdown fore-aft acceleration; measured frame 51 over calculated frame 32.
+const SCHAEVITZ_ACCELEROMETER_YAWING: BuildFigure = |number, t, _| {
+    Ok(compare(
+        number,
+        t,
+        51,
+        32,
+        "Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table",
+        "Fore-aft acceleration (m/s²)",
+    ))
+};
 
 /// The trials each figure is drawn from (what [`build_figure`] needs).
 pub fn figure_trials(number: u32) -> Result<&'static [&'static str], String> {
@@ -802,54 +887,6 @@ fn figure_05(
     })
 }
 
-/// Figure 7: Vertical specific force, gyro-stabilised package on the yawing table; measured frame 56 over calculated frame 30.
-fn figure_07(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        56,
-        30,
-        "Vertical specific force, gyro-stabilised package on the yawing table",
-        "Vertical specific force (m/s²)",
-    ))
-}
-
-/// Figure 8: Fore-aft acceleration, gyro package, yawing table; measured frame 53 over calculated frame 27.
-fn figure_08(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        53,
-        27,
-        "Fore-aft acceleration, gyro package, yawing table",
-        "Fore-aft acceleration (m/s²)",
-    ))
-}
-
-/// Figure 9: Lateral acceleration, gyro package, yawing table; measured frame 54 over calculated frame 26.
-fn figure_09(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        54,
-        26,
-        "Lateral acceleration, gyro package, yawing table",
-        "Lateral acceleration (m/s²)",
-    ))
-}
-
 /// Figure 10: spectrum of lateral acceleration.
 fn figure_10(
     number: u32,
@@ -883,86 +920,6 @@ fn figure_10(
         label_peaks(&mut spec.figure, &peaks, |_| 1.0);
         spec
     })
-}
-
-/// Figure 11: Pitch, gyro package, yawing table; measured frame 51 over calculated frame 28.
-fn figure_11(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        51,
-        28,
-        "Pitch, gyro package, yawing table",
-        "Pitch (°)",
-    ))
-}
-
-/// Figure 12: Roll, gyro package, yawing table; measured frame 52 over calculated frame 29.
-fn figure_12(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        52,
-        29,
-        "Roll, gyro package, yawing table",
-        "Roll (°)",
-    ))
-}
-
-/// Figure 13: Vertical specific force, gyro package on the pitching table; measured frame 56 over calculated frame 30.
-fn figure_13(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        56,
-        30,
-        "Vertical specific force, gyro package on the pitching table",
-        "Vertical specific force (m/s²)",
-    ))
-}
-
-/// Figure 14: Fore-aft acceleration, gyro package, pitching table; measured frame 53 over calculated frame 34.
-fn figure_14(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        53,
-        34,
-        "Fore-aft acceleration, gyro package, pitching table",
-        "Fore-aft acceleration (m/s²)",
-    ))
-}
-
-/// Figure 15: Pitch, gyro package, pitching table (calculated: φ + γ); measured frame 51 over calculated frame 6.
-fn figure_15(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        51,
-        6,
-        "Pitch, gyro package, pitching table (calculated: φ + γ)",
-        "Pitch (°)",
-    ))
 }
 
 /// Figure 16: roll of the gyro package on the pitching table against β/cos(φ+γ).
@@ -1122,15 +1079,6 @@ fn figure_20(
     })
 }
 
-/// Figures 22 and 23: the Humphrey inclinometer against the expected reading.
-fn figure_22_23(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(inclinometer(number, t, "Humphrey inclinometer", None))
-}
-
 /// Figures 24-26: the Schaevitz inclinometer, with its Eq. 13 delay bar.
 fn figure_24_25_26(
     number: u32,
@@ -1146,22 +1094,6 @@ fn figure_24_25_26(
             Some((row.eq13_delay_s, row.memo_delay_s)),
         )
     })
-}
-
-/// Figures 27 and 28: Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table; measured frame 51 over calculated frame 32.
-fn figure_27_28(
-    number: u32,
-    t: &TrialResult,
-    _trials: &BTreeMap<&'static str, TrialResult>,
-) -> Result<FigureSpec, String> {
-    Ok(compare(
-        number,
-        t,
-        51,
-        32,
-        "Schaevitz accelerometer, strapdown fore-aft acceleration on the yawing table",
-        "Fore-aft acceleration (m/s²)",
-    ))
 }
 
 /// Figures 29 and 30: the Schaevitz accelerometer on the pitching table, with
