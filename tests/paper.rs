@@ -511,3 +511,54 @@ fn report_html_renders_in_a_headless_browser() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `magic paper --dpi D` is `--scale D/96`: at 300 dpi a 1000 × 700 figure
+/// is 3125 × 2188 pixels (rounded) and its pHYs says 300 dpi (11 811 pixels a
+/// metre); a resolution outside 96..=768 is refused before anything is made.
+#[test]
+fn paper_takes_the_print_scale_as_a_resolution() {
+    let dir = common::scratch_path("paper", "dpi");
+    let out = common::magic()
+        .args(["paper", "--quiet", "--dpi", "50", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("magic runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.starts_with("error: --dpi 50: give 96 to 768"),
+        "{stderr}"
+    );
+    assert!(!dir.exists(), "a refused --dpi made the output folder");
+    let both = common::magic()
+        .args(["paper", "--dpi", "192", "--scale", "2", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("magic runs");
+    assert!(!both.status.success(), "--dpi and --scale together");
+
+    let out = common::magic()
+        .args(["paper", "--quiet", "--dpi", "300", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("magic runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let png = std::fs::read(dir.join("fig07.png")).unwrap();
+    let at = png
+        .windows(4)
+        .position(|w| w == b"pHYs")
+        .expect("a pHYs chunk");
+    let ppm = u32::from_be_bytes(png[at + 4..at + 8].try_into().unwrap());
+    assert_eq!(ppm, (300.0f64 / 0.0254).round() as u32);
+    let img = image::load_from_memory(&png).unwrap();
+    let (w, h) = (img.width(), img.height());
+    assert!(
+        (3124..=3126).contains(&w) && (2186..=2189).contains(&h),
+        "{w} x {h} at 300 dpi"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -24,17 +24,33 @@ pub struct PaperArgs {
     /// Print scale of the PNGs, a number from 1 to 8: K times the pixels in
     /// each direction with text, lines, marks and margins scaled alike (the
     /// same picture at K times the resolution), 96·K dpi recorded in the file.
-    #[arg(long, default_value_t = 1.0, value_name = "K")]
+    #[arg(long, default_value_t = 1.0, value_name = "K", conflicts_with = "dpi")]
     scale: f64,
+    /// The print scale as a resolution: --dpi 300 is --scale 3.125 (the
+    /// figures are laid out at 96 dpi), 96 to 768.
+    #[arg(long, value_name = "DPI")]
+    dpi: Option<f64>,
 }
 
 pub fn paper(args: PaperArgs) -> CliResult {
+    let base = crate::plot::BASE_DPI;
+    let (min, max) = crate::plot::SCALE_LIMITS;
+    if let Some(dpi) = args.dpi {
+        if !(dpi.is_finite() && (min * base..=max * base).contains(&dpi)) {
+            return Err(format!(
+                "--dpi {dpi}: give {} to {} (the figures are laid out at {base} dpi; --scale 1 to 8)",
+                min * base,
+                max * base
+            )
+            .into());
+        }
+    }
     let options = crate::paper::PaperOptions {
         out_dir: args.out,
         threads: args.threads,
         svg: args.svg,
         residuals: args.residuals,
-        scale: args.scale,
+        scale: args.dpi.map_or(args.scale, |dpi| dpi / base),
     };
     let report = if args.quiet {
         crate::paper::generate(&options)?
