@@ -208,6 +208,9 @@ fn dumps_and_csv_write_zero_not_minus_zero_and_skip_unwritten_frames() {
     let (_, stderr) = text(&out);
     assert!(out.status.success(), "{stderr}");
     assert!(stderr.contains("frames 4-5 never written"), "{stderr}");
+    // The dump goes where the command line says, not under --out: say where.
+    let said = format!("note: --dump: frames 1-3 written to {}", csv.display());
+    assert!(stderr.contains(&said), "{stderr}");
     let body = std::fs::read_to_string(&csv).unwrap();
     assert!(body.starts_with("point,x,f1,f2,f3\n"), "{body}");
     assert!(!body.contains("-0\n") && !body.contains("-0,"), "{body}");

@@ -28,7 +28,9 @@ pub struct RunArgs {
     /// Frames to dump after the run, e.g. 1-40 or 1,2,51.
     #[arg(long, value_name = "FRAMES", requires = "dump_csv")]
     pub dump: Option<String>,
-    /// CSV file for --dump (columns point, x, f1, f2, …).
+    /// CSV file for --dump (columns point, x, f1, f2, …), or - for standard
+    /// output. A relative path is taken from the working folder, as every
+    /// path on the command line is (a script's `writecsv` writes under --out).
     #[arg(long, value_name = "FILE", requires = "dump")]
     pub dump_csv: Option<PathBuf>,
     #[command(flatten)]
@@ -151,6 +153,13 @@ pub fn run(args: RunArgs) -> CliResult {
             )?;
             ws.writecsv(&path, &frames)
                 .map_err(|e| format!("--dump: {e}"))?;
+            // Said, because a script's own files go under --out and this one
+            // does not: the user sees where it went.
+            eprintln!(
+                "note: --dump: {} written to {}",
+                describe_frames(&frames),
+                path.display()
+            );
         }
     }
     // The process ends next: freeing the engine, the macros and the frames
