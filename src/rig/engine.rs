@@ -7,9 +7,7 @@
 //! bytes as the built-in models (`simulate::run_builtin`).
 
 use super::channel::{body_to_frd, CaseInputs, ChannelDef, Lag, Recording, RunningChannel};
-use super::constants::{
-    ARM_ENCODER_LIMIT, ARM_RADIUS_M, FILTER_CORNER_HZ, FILTER_ORDER, GRAVITY_M_S2, SAMPLE_HZ,
-};
+use super::constants::{ARM_RADIUS_M, FILTER_CORNER_HZ, FILTER_ORDER, SAMPLE_HZ};
 use super::incidental::IncidentalMotion;
 use super::kinematics::{RigGeometry, SensorMotion, ShaftState};
 use super::record::*;
@@ -554,31 +552,12 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
     });
     let record = TrialRecord {
         format: TRIAL_FORMAT.to_string(),
-        spec: RecordedSpec {
-            sensor: def.name.clone(),
-            table: spec.table,
-            arm_hz: spec.arm_hz,
-            table_hz: spec.table_hz,
-            amplitude_deg: spec.amplitude_deg,
-            points: spec.points,
-            seed: spec.seed,
-            noise_scale: spec.noise_scale,
-            sensor_file: spec.sensor_file.clone(),
-            static_rig: spec.static_rig,
-        },
+        spec: spec.into(),
         arm: ArmRecord::new(&arm, theta_start_rad, arm_angle_deg[0]),
         table: TableRecord::from(&table),
         incidental: IncidentalRecord::from(&incidental),
         sensor: sensor_constants(def, platform_error),
-        data_system: DataSystemRecord {
-            sample_hz: SAMPLE_HZ,
-            internal_hz,
-            preroll_s: PREROLL_S,
-            filter_order: FILTER_ORDER,
-            filter_corner_hz: FILTER_CORNER_HZ,
-            arm_encoder_limit: ARM_ENCODER_LIMIT,
-            gravity_m_s2: GRAVITY_M_S2,
-        },
+        data_system: DataSystemRecord::memo(internal_hz),
         flyback,
         channels: channel_records,
         logger,

@@ -55,6 +55,23 @@ pub struct RecordedSpec {
     pub static_rig: bool,
 }
 
+impl From<&super::engine::SensorTrialSpec> for RecordedSpec {
+    fn from(spec: &super::engine::SensorTrialSpec) -> Self {
+        RecordedSpec {
+            sensor: spec.sensor.name.clone(),
+            table: spec.table,
+            arm_hz: spec.arm_hz,
+            table_hz: spec.table_hz,
+            amplitude_deg: spec.amplitude_deg,
+            points: spec.points,
+            seed: spec.seed,
+            noise_scale: spec.noise_scale,
+            sensor_file: spec.sensor_file.clone(),
+            static_rig: spec.static_rig,
+        }
+    }
+}
+
 impl From<&TrialSpec> for RecordedSpec {
     fn from(spec: &TrialSpec) -> Self {
         RecordedSpec {
@@ -154,6 +171,25 @@ pub struct DataSystemRecord {
     pub filter_corner_hz: f64,
     pub arm_encoder_limit: f64,
     pub gravity_m_s2: f64,
+}
+
+impl DataSystemRecord {
+    /// The memo's data system (3 Hz sampling of the 6-pole 1 Hz
+    /// Butterworth, the arm encoder's limit, g) run at `internal_hz`.
+    pub fn memo(internal_hz: f64) -> Self {
+        use super::constants::{
+            ARM_ENCODER_LIMIT, FILTER_CORNER_HZ, FILTER_ORDER, GRAVITY_M_S2, SAMPLE_HZ,
+        };
+        DataSystemRecord {
+            sample_hz: SAMPLE_HZ,
+            internal_hz,
+            preroll_s: super::simulate::PREROLL_S,
+            filter_order: FILTER_ORDER,
+            filter_corner_hz: FILTER_CORNER_HZ,
+            arm_encoder_limit: ARM_ENCODER_LIMIT,
+            gravity_m_s2: GRAVITY_M_S2,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

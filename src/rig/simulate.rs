@@ -6,8 +6,8 @@
 use super::arm::ArmSpeedLaw;
 use super::calibration::{self, Calibration};
 use super::constants::{
-    sensors as sensor_consts, ARM_ENCODER_LIMIT, ARM_HARMONICS, ARM_RADIUS_M, FILTER_CORNER_HZ,
-    FILTER_ORDER, GRAVITY_M_S2, SAMPLE_HZ,
+    sensors as sensor_consts, ARM_HARMONICS, ARM_RADIUS_M, FILTER_CORNER_HZ, FILTER_ORDER,
+    SAMPLE_HZ,
 };
 use super::incidental::IncidentalMotion;
 use super::kinematics::{RigGeometry, ShaftState};
@@ -204,15 +204,7 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
         table: TableRecord::from(&table),
         incidental: IncidentalRecord::from(&incidental),
         sensor: sensor.constants(),
-        data_system: DataSystemRecord {
-            sample_hz: SAMPLE_HZ,
-            internal_hz,
-            preroll_s: PREROLL_S,
-            filter_order: FILTER_ORDER,
-            filter_corner_hz: FILTER_CORNER_HZ,
-            arm_encoder_limit: ARM_ENCODER_LIMIT,
-            gravity_m_s2: GRAVITY_M_S2,
-        },
+        data_system: DataSystemRecord::memo(internal_hz),
         flyback,
         channels: channel_records,
         logger: None,
