@@ -21,6 +21,9 @@
 //! Python and NumPy (`pip install numpy`) are needed by this benchmark
 //! only; without them it prints ours and says NumPy's was skipped.
 
+mod common;
+
+use common::median;
 use magic::batch::BatchOptions;
 use magic::rig::{SensorKind, TableKind, TrialSpec};
 use magic::script::SessionOptions;
@@ -43,11 +46,6 @@ use std::time::Instant;
 /// against the column's scale, not point by point, because a value near a
 /// zero crossing carries the absolute rounding of its larger terms.
 const TOLERANCE: f64 = 1e-13;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    v[v.len() / 2]
-}
 
 fn env_usize(name: &str, default: usize) -> usize {
     std::env::var(name)

@@ -4,6 +4,9 @@
 //!
 //!     cargo bench --bench engine
 
+mod common;
+
+use common::median;
 use magic::frames::Workspace;
 use magic::script::{Session, SessionOptions};
 use rhai::Dynamic;
@@ -12,11 +15,6 @@ use std::hint::black_box;
 use std::time::Instant;
 
 const G: f64 = 9.8062;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    v[v.len() / 2]
-}
 
 fn theta_phi(num: usize) -> (Vec<f64>, Vec<f64>) {
     let theta = (1..=num)

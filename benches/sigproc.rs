@@ -6,33 +6,16 @@
 //!
 //!     cargo bench --bench sigproc
 
+mod common;
+
+use common::time;
 use magic::dsp::filter::Band;
 use magic::frames::{Workspace, XAxis};
 use std::hint::black_box;
 use std::process::Command;
-use std::time::Instant;
 
 const N: usize = 1_000_000;
 const FS: f64 = 100.0;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// Median wall time (ms) of `runs` calls after one warm-up.
-fn time(runs: usize, mut f: impl FnMut()) -> f64 {
-    f();
-    median(
-        (0..runs)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64() * 1e3
-            })
-            .collect(),
-    )
-}
 
 const SCIPY: &str = r#"
 import time, numpy as np, scipy, scipy.signal as sg

@@ -13,29 +13,13 @@
 //!
 //!     cargo build --release && cargo bench --bench speed
 
+mod common;
+
+use common::time;
 use magic::rig::{SensorKind, TableKind, TrialSpec};
 use magic::script::{Session, SessionOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    v[v.len() / 2]
-}
-
-fn time(runs: usize, mut f: impl FnMut()) -> f64 {
-    f();
-    median(
-        (0..runs)
-            .map(|_| {
-                let t0 = Instant::now();
-                f();
-                t0.elapsed().as_secs_f64() * 1e3
-            })
-            .collect(),
-    )
-}
 
 fn trial(root: &Path) -> PathBuf {
     let dir = root.join("trial");
