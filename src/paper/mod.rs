@@ -217,29 +217,26 @@ pub enum PaperError {
 
 /// Simulates, fits and analyses one trial.
 pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, PaperError> {
-    let failed = |step: &str| {
-        let step = step.to_string();
-        move |e: &dyn std::fmt::Display| PaperError::Trial {
-            key: def.key,
-            step,
-            message: e.to_string(),
-        }
+    let failed = |step: &str, e: &dyn std::fmt::Display| PaperError::Trial {
+        key: def.key,
+        step: step.to_string(),
+        message: e.to_string(),
     };
     let dir = trials_dir.join(def.key);
     let mut spec = TrialSpec::new(def.sensor, def.table, def.arm_hz, def.table_hz);
     spec.amplitude_deg = def.amplitude_deg;
     spec.seed = def.seed;
-    let trial = crate::rig::simulate_in_memory(&spec).map_err(|e| failed("simulating")(&e))?;
+    let trial = crate::rig::simulate_in_memory(&spec).map_err(|e| failed("simulating", &e))?;
     trial
         .write(&dir, true)
-        .map_err(|e| failed("writing its folder")(&e))?;
-    let fit = crate::armfit::armfit_folder(&dir).map_err(|e| failed("armfit")(&e))?;
+        .map_err(|e| failed("writing its folder", &e))?;
+    let fit = crate::armfit::armfit_folder(&dir).map_err(|e| failed("armfit", &e))?;
     let mut session = Session::new(SessionOptions {
         data_dir: dir.clone(),
         out_dir: dir.join("out"),
         ..Default::default()
     })
-    .map_err(|e| failed("starting a session")(&e.message))?;
+    .map_err(|e| failed("starting a session", &e.message))?;
     let plate = if def.table == TableKind::Horiz { 1 } else { 0 };
     session.set_var("plate", rhai::Dynamic::from_int(plate));
     let label = format!("examples/{}.rhai", def.script);
@@ -248,11 +245,10 @@ pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, Paper
         .map_err(|e| {
             // One line: the diagnostic's message and place, not its excerpt.
             let place = e.location.as_ref().map(|l| format!(" (at {l})"));
-            failed(&format!("running {label}"))(&format!(
-                "{}{}",
-                e.message,
-                place.unwrap_or_default()
-            ))
+            failed(
+                &format!("running {label}"),
+                &format!("{}{}", e.message, place.unwrap_or_default()),
+            )
         })?;
     let mut summary = Vec::new();
     if let Some(map) = value.try_cast::<rhai::Map>() {
@@ -279,9 +275,10 @@ pub fn run_trial(def: &TrialDef, trials_dir: &Path) -> Result<TrialResult, Paper
         }
     }
     if x.is_empty() {
-        return Err(failed("reading its frames")(&format!(
-            "the script left no frames over {range}"
-        )));
+        return Err(failed(
+            "reading its frames",
+            &format!("the script left no frames over {range}"),
+        ));
     }
     Ok(TrialResult {
         def: *def,
