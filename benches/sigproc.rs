@@ -5,6 +5,10 @@
 //! only, never the tests).
 //!
 //!     cargo bench --bench sigproc
+//!
+//! `SIGPROC_ONLY=key,key,…` times only those cases (the keys of the SciPy
+//! script below, e.g. `freqz,xcorr_full`), magic's and SciPy's back to
+//! back in the same run, to re-measure a few on a busy machine.
 
 mod common;
 
@@ -28,7 +32,10 @@ const N: usize = 1_000_000;
 const FS: f64 = 100.0;
 
 const SCIPY: &str = r#"
-import time, numpy as np, scipy, scipy.signal as sg
+import os, time, numpy as np, scipy, scipy.signal as sg
+ONLY = os.environ.get("SIGPROC_ONLY")
+ONLY = None if not ONLY else set(ONLY.split(","))
+def want(k): return ONLY is None or k in ONLY
 def med(f, runs):
     f(); ts = []
     for _ in range(runs):
@@ -44,61 +51,78 @@ def allan(y, tau0):
         d = th[2*m:] - 2 * th[m:-m] + th[:-2*m]
         out.append(np.sqrt(np.mean(d * d) / (2 * (m * tau0) ** 2))); m *= 2
     return out
-print("butter", med(lambda: sg.sosfilt(sos, x), 15))
-print("filtfilt", med(lambda: sg.sosfiltfilt(sos, x), 15))
-print("welch", med(lambda: sg.welch(x, fs=fs, nperseg=4096), 15))
-print("allan", med(lambda: allan(x, 1 / fs), 15))
-print("resample", med(lambda: sg.resample_poly(x, 3, 100), 15))
+want("butter") and print("butter", med(lambda: sg.sosfilt(sos, x), 15))
+want("filtfilt") and print("filtfilt", med(lambda: sg.sosfiltfilt(sos, x), 15))
+want("welch") and print("welch", med(lambda: sg.welch(x, fs=fs, nperseg=4096), 15))
+want("allan") and print("allan", med(lambda: allan(x, 1 / fs), 15))
+want("resample") and print("resample", med(lambda: sg.resample_poly(x, 3, 100), 15))
 # spectra (issue 23)
 import scipy.interpolate as si
 y = np.roll(x, 3) + 0.1 * np.random.default_rng(2).standard_normal(n)
 t = np.arange(n) / fs
 tq = (np.arange(n - 1) + 0.5) / fs
-print("welch_opts", med(lambda: sg.welch(x, fs=fs, window=('kaiser', 8.6), nperseg=4096, noverlap=3072, nfft=8192, detrend='linear', average='median'), 7))
-print("csd", med(lambda: sg.csd(x, y, fs=fs, nperseg=4096), 7))
-print("periodogram", med(lambda: sg.periodogram(x, fs=fs), 7))
-print("xcorr_full", med(lambda: sg.correlate(y, x, mode='full'), 7))
-print("xcorr_same", med(lambda: sg.correlate(y, x, mode='same'), 7))
-print("xcorr_valid", med(lambda: sg.correlate(y, x, mode='valid'), 7))
-print("interp_linear", med(lambda: np.interp(tq, t, x), 7))
-print("interp_nearest", med(lambda: si.interp1d(t, x, kind='nearest')(tq), 7))
-print("interp_quadratic", med(lambda: si.interp1d(t, x, kind='quadratic')(tq), 7))
-print("interp_cubic", med(lambda: si.CubicSpline(t, x)(tq), 7))
-print("interp_natural", med(lambda: si.CubicSpline(t, x, bc_type='natural')(tq), 7))
+want("welch_opts") and print("welch_opts", med(lambda: sg.welch(x, fs=fs, window=('kaiser', 8.6), nperseg=4096, noverlap=3072, nfft=8192, detrend='linear', average='median'), 7))
+want("csd") and print("csd", med(lambda: sg.csd(x, y, fs=fs, nperseg=4096), 7))
+want("periodogram") and print("periodogram", med(lambda: sg.periodogram(x, fs=fs), 7))
+want("xcorr_full") and print("xcorr_full", med(lambda: sg.correlate(y, x, mode='full'), 7))
+want("xcorr_same") and print("xcorr_same", med(lambda: sg.correlate(y, x, mode='same'), 7))
+want("xcorr_valid") and print("xcorr_valid", med(lambda: sg.correlate(y, x, mode='valid'), 7))
+want("interp_linear") and print("interp_linear", med(lambda: np.interp(tq, t, x), 7))
+want("interp_nearest") and print("interp_nearest", med(lambda: si.interp1d(t, x, kind='nearest')(tq), 7))
+want("interp_quadratic") and print("interp_quadratic", med(lambda: si.interp1d(t, x, kind='quadratic')(tq), 7))
+want("interp_cubic") and print("interp_cubic", med(lambda: si.CubicSpline(t, x)(tq), 7))
+want("interp_natural") and print("interp_natural", med(lambda: si.CubicSpline(t, x, bc_type='natural')(tq), 7))
 try:
     import allantools as at
     y = x * 1e-3  # fractional frequency
     for name in ["adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev"]:
         f = getattr(at, name)
-        print(name, med(lambda: f(y, rate=fs, data_type="freq", taus="octave"), 3))
+        want(name) and print(name, med(lambda: f(y, rate=fs, data_type="freq", taus="octave"), 3))
     mt = [2.0 ** k / fs for k in range(11)]
-    print("mtie", med(lambda: at.mtie(y, rate=fs, data_type="freq", taus=mt), 3))
+    want("mtie") and print("mtie", med(lambda: at.mtie(y, rate=fs, data_type="freq", taus=mt), 3))
     print("allantools", at.__version__ if hasattr(at, "__version__") else "?")
 except ImportError:
     pass
 import scipy.optimize as so
 t = np.arange(n) * 10.0 / n
 yc = 2.0 * np.exp(-0.3 * t) + 0.5 + 0.01 * np.random.default_rng(2).standard_normal(n)
-print("curvefit", med(lambda: so.curve_fit(lambda t, a, b, c: a * np.exp(-b * t) + c, t, yc, p0=[1.0, 1.0, 0.0]), 5))
+want("curvefit") and print("curvefit", med(lambda: so.curve_fit(lambda t, a, b, c: a * np.exp(-b * t) + c, t, yc, p0=[1.0, 1.0, 0.0]), 5))
 # issue 23: the filter commands
 sos_e = sg.ellip(8, 0.5, 60, [2.0, 10.0], btype='band', fs=fs, output='sos')
-print("sosfilt", med(lambda: sg.sosfilt(sos_e, x), 15))
+want("sosfilt") and print("sosfilt", med(lambda: sg.sosfilt(sos_e, x), 15))
 sos_c = sg.cheby1(8, 0.5, 5.0, fs=fs, output='sos')
-print("cheby1", med(lambda: sg.sosfilt(sg.cheby1(8, 0.5, 5.0, fs=fs, output='sos'), x), 15))
+want("cheby1") and print("cheby1", med(lambda: sg.sosfilt(sg.cheby1(8, 0.5, 5.0, fs=fs, output='sos'), x), 15))
 sos_2 = sg.cheby2(8, 60, [10.0, 25.0], btype='stop', fs=fs, output='sos')
-print("sosfiltfilt", med(lambda: sg.sosfiltfilt(sos_2, x, padtype='even'), 15))
+want("sosfiltfilt") and print("sosfiltfilt", med(lambda: sg.sosfiltfilt(sos_2, x, padtype='even'), 15))
 b4, a4 = sg.butter(4, 5.0, fs=fs)
-print("filtfilt_ba", med(lambda: sg.filtfilt(b4, a4, x), 15))
-print("filtfilt_gust", med(lambda: sg.filtfilt(b4, a4, x, method='gust'), 3))
+want("filtfilt_ba") and print("filtfilt_ba", med(lambda: sg.filtfilt(b4, a4, x), 15))
+want("filtfilt_gust") and print("filtfilt_gust", med(lambda: sg.filtfilt(b4, a4, x, method='gust'), 3))
 zi = sg.lfilter_zi(b4, a4) * x[0]
-print("lfilter_zi", med(lambda: sg.lfilter(b4, a4, x, zi=zi), 15))
-print("iirnotch", med(lambda: sg.lfilter(*sg.iirnotch(10.0, 30.0, fs=fs), x), 15))
-print("decimate", med(lambda: sg.decimate(x, 4), 15))
-print("resample_fft", med(lambda: sg.resample(x, 333333), 15))
+want("lfilter_zi") and print("lfilter_zi", med(lambda: sg.lfilter(b4, a4, x, zi=zi), 15))
+want("iirnotch") and print("iirnotch", med(lambda: sg.lfilter(*sg.iirnotch(10.0, 30.0, fs=fs), x), 15))
+want("decimate") and print("decimate", med(lambda: sg.decimate(x, 4), 15))
+want("resample_fft") and print("resample_fft", med(lambda: sg.resample(x, 333333), 15))
 taps = sg.firwin(101, 5.0, fs=fs)
-print("freqz", med(lambda: sg.freqz(taps, worN=8192), 15))
+want("freqz") and print("freqz", med(lambda: sg.freqz(taps, worN=8192), 15))
 print("version", scipy.__version__)
 "#;
+
+/// The cases `SIGPROC_ONLY` names (all when it is unset or empty).
+fn wanted(key: &str) -> bool {
+    match std::env::var("SIGPROC_ONLY") {
+        Ok(v) if !v.is_empty() => v.split(',').any(|k| k == key),
+        _ => true,
+    }
+}
+
+/// [`time`] for a wanted case, NaN (not printed) for another.
+fn timed(key: &str, runs: usize, f: impl FnMut()) -> f64 {
+    if wanted(key) {
+        time(runs, f)
+    } else {
+        f64::NAN
+    }
+}
 
 fn scipy() -> Option<Vec<(String, String)>> {
     let out = Command::new("python3").arg("-c").arg(SCIPY).output().ok()?;
@@ -170,21 +194,21 @@ fn main() {
         (
             "welch_opts",
             "welch(1, 3, #{window: [\"kaiser\", 8.6], nperseg: 4096, noverlap: 3072, nfft: 8192, detrend: \"linear\", average: \"median\"})",
-            time(spectra_runs, || {
+            timed("welch_opts", spectra_runs, || {
                 black_box(ws.welch_with("welch", 1, 3, &welch_opts).unwrap());
             }),
         ),
         (
             "csd",
             "csd(1, 7, 3, 4, #{nperseg: 4096})",
-            time(spectra_runs, || {
+            timed("csd", spectra_runs, || {
                 black_box(ws.csd(1, 7, 3, 4, &csd_opts).unwrap());
             }),
         ),
         (
             "periodogram",
             "periodogram(1, 3)",
-            time(spectra_runs, || {
+            timed("periodogram", spectra_runs, || {
                 black_box(ws.welch_with("periodogram", 1, 3, &boxcar).unwrap());
             }),
         ),
@@ -202,7 +226,7 @@ fn main() {
             Mode::Valid,
         ),
     ] {
-        let ms = time(spectra_runs, || {
+        let ms = timed(key, spectra_runs, || {
             ws.xcorr_with(1, 7, 3, mode, Normalize::None, None).unwrap();
         });
         spectra_rows.push((key, call, ms));
@@ -230,7 +254,7 @@ fn main() {
             Kind::Cubic(Bc::Natural),
         ),
     ] {
-        let ms = time(spectra_runs, || {
+        let ms = timed(key, spectra_runs, || {
             ws.interp_with(1, 8, 3, kind, Outside::default()).unwrap();
         });
         spectra_rows.push((key, call, ms));
@@ -263,7 +287,7 @@ fn main() {
             rate: None,
             taus,
         };
-        let ms = time(5, || {
+        let ms = timed(est.name(), 5, || {
             black_box(ws.deviation(est, &req).unwrap());
         });
         family.push((est.name(), ms));
@@ -277,7 +301,7 @@ fn main() {
         .map(|(t, v)| 2.0 * (-0.3 * t).exp() + 0.5 + 0.01 * v)
         .collect();
     let mut nfev = 0;
-    let curvefit_ms = time(5, || {
+    let curvefit_ms = timed("curvefit", 5, || {
         let mut model = |t: f64, p: &[f64]| Ok(p[0] * (-p[1] * t).exp() + p[2]);
         let fit = curvefit_within(
             &mut model,
@@ -296,7 +320,7 @@ fn main() {
             "butter",
             "butter(1, 2, 6, 5.0, \"low\")",
             15.0,
-            time(runs, || {
+            timed("butter", runs, || {
                 ws.butter("butter", 1, 2, 6, Band::Low(5.0), false).unwrap();
             }),
         ),
@@ -304,7 +328,7 @@ fn main() {
             "filtfilt",
             "filtfilt(1, 2, 6, 5.0, \"low\")",
             30.0,
-            time(runs, || {
+            timed("filtfilt", runs, || {
                 ws.butter("filtfilt", 1, 2, 6, Band::Low(5.0), true)
                     .unwrap();
             }),
@@ -313,7 +337,7 @@ fn main() {
             "welch",
             "welch(1, 3, 4096)",
             20.0,
-            time(runs, || {
+            timed("welch", runs, || {
                 black_box(ws.welch(1, 3, 4096).unwrap());
             }),
         ),
@@ -321,7 +345,7 @@ fn main() {
             "allan",
             "allan(1, 4, 5)",
             50.0,
-            time(runs, || {
+            timed("allan", runs, || {
                 black_box(ws.allan(1, 4, 5).unwrap());
             }),
         ),
@@ -329,7 +353,7 @@ fn main() {
             "resample",
             "resample(1, 6, 3.0)",
             20.0,
-            time(runs, || {
+            timed("resample", runs, || {
                 ws.resample(1, 6, 3.0).unwrap();
             }),
         ),
@@ -342,7 +366,7 @@ fn main() {
                 let sos = ws
                     .design_at("sosfilt", 1, 8, &[2.0, 10.0], BandType::Pass, FilterKind::Ellip(0.5, 60.0))
                     .unwrap();
-                time(runs, || {
+                timed("sosfilt", runs, || {
                     ws.apply_sos("sosfilt", 1, 2, &sos, None).unwrap();
                 })
             },
@@ -351,7 +375,7 @@ fn main() {
             "cheby1",
             "cheby1(1, 2, 8, 0.5, 5.0, \"low\")",
             0.0,
-            time(runs, || {
+            timed("cheby1", runs, || {
                 let sos = ws
                     .design_at("cheby1", 1, 8, &[5.0], BandType::Low, FilterKind::Cheby1(0.5))
                     .unwrap();
@@ -366,7 +390,7 @@ fn main() {
                 let sos = ws
                     .design_at("sosfiltfilt", 1, 8, &[10.0, 25.0], BandType::Stop, FilterKind::Cheby2(60.0))
                     .unwrap();
-                time(runs, || {
+                timed("sosfiltfilt", runs, || {
                     ws.apply_sos("sosfiltfilt", 1, 2, &sos, Some((PadType::Even, None)))
                         .unwrap();
                 })
@@ -379,7 +403,7 @@ fn main() {
             {
                 let zpk = iir_design::iirfilter(4, &[5.0], BandType::Low, FilterKind::Butter, FS).unwrap();
                 let (b, a) = iir_design::zpk2tf(&zpk);
-                time(runs, || {
+                timed("filtfilt_ba", runs, || {
                     ws.filtfilt_ba(1, 2, &b, &a, Edges::Pad(PadType::Odd, None)).unwrap();
                 })
             },
@@ -391,7 +415,7 @@ fn main() {
             {
                 let zpk = iir_design::iirfilter(4, &[5.0], BandType::Low, FilterKind::Butter, FS).unwrap();
                 let (b, a) = iir_design::zpk2tf(&zpk);
-                time(3, || {
+                timed("filtfilt_gust", 3, || {
                     ws.filtfilt_ba(1, 2, &b, &a, Edges::Gust).unwrap();
                 })
             },
@@ -404,7 +428,7 @@ fn main() {
                 let zpk = iir_design::iirfilter(4, &[5.0], BandType::Low, FilterKind::Butter, FS).unwrap();
                 let (b, a) = iir_design::zpk2tf(&zpk);
                 let zi = magic::dsp::filtfilt::lfilter_zi(&b, &a).unwrap();
-                time(runs, || {
+                timed("lfilter_zi", runs, || {
                     ws.lfilter_zi("lfilter", 1, 2, &b, &a, Some(&zi)).unwrap();
                 })
             },
@@ -413,7 +437,7 @@ fn main() {
             "iirnotch",
             "iirnotch(1, 2, 10.0, 30.0)",
             0.0,
-            time(runs, || {
+            timed("iirnotch", runs, || {
                 let (b, a) = iir_design::notch_peak(10.0, 30.0, FS, false).unwrap();
                 ws.lfilter_zi("iirnotch", 1, 2, &b, &a, None).unwrap();
             }),
@@ -422,7 +446,7 @@ fn main() {
             "decimate",
             "decimate(1, 2, 4)",
             0.0,
-            time(runs, || {
+            timed("decimate", runs, || {
                 ws.decimate_opts(1, 2, 4, None, DecimateType::Iir, true).unwrap();
             }),
         ),
@@ -430,7 +454,7 @@ fn main() {
             "resample_fft",
             "resample_fft(1, 2, 333333)",
             0.0,
-            time(runs, || {
+            timed("resample_fft", runs, || {
                 ws.resample_fft(1, 2, 333_333).unwrap();
             }),
         ),
@@ -441,7 +465,7 @@ fn main() {
             {
                 let taps = magic::dsp::fir::firwin(101, &[5.0], FS, magic::dsp::fir::Window::Hamming, true).unwrap();
                 let d = magic::dsp::freqz::Design::Ba(taps, vec![1.0]);
-                time(runs, || {
+                timed("freqz", runs, || {
                     ws.freqz(&d, 7, 8, 8192, None).unwrap();
                 })
             },
@@ -481,7 +505,7 @@ fn main() {
         ("resample_fft", "resample(x, 333333)"),
         ("freqz", "freqz(firwin(101, 5, fs=100), worN=8192)"),
     ];
-    for (key, call, goal, ms) in &rows {
+    for (key, call, goal, ms) in rows.iter().filter(|r| !r.3.is_nan()) {
         let theirs = py
             .as_ref()
             .and_then(|p| p.iter().find(|(k, _)| k == key))
@@ -513,7 +537,7 @@ fn main() {
         "\nSpectra, correlation and interpolation options (issue 23), median of \
          {spectra_runs} runs\n\n| command | magic (ms) | SciPy (ms) | SciPy call |\n|---|---:|---:|---|"
     );
-    for (key, call, ms) in &spectra_rows {
+    for (key, call, ms) in spectra_rows.iter().filter(|r| !r.2.is_nan()) {
         let theirs = py
             .as_ref()
             .and_then(|p| p.iter().find(|(k, _)| k == key))
@@ -525,7 +549,7 @@ fn main() {
     println!(
         "\n| Allan family, 1 M frequency samples | magic (ms) | allantools (ms) |\n|---|---:|---:|"
     );
-    for (name, ms) in &family {
+    for (name, ms) in family.iter().filter(|r| !r.1.is_nan()) {
         let theirs = py
             .as_ref()
             .and_then(|p| p.iter().find(|(k, _)| k == name))
@@ -538,10 +562,12 @@ fn main() {
         .and_then(|p| p.iter().find(|(k, _)| k == "curvefit"))
         .map(|(_, v)| format!("{:.1}", v.parse::<f64>().unwrap_or(f64::NAN)))
         .unwrap_or_else(|| "n/a".into());
-    println!(
-        "\n| curvefit, 1 M points, a·exp(−b·t) + c | magic (ms) | SciPy curve_fit (ms) |\n|---|---:|---:|\n\
-         | solver with a Rust model ({nfev} model-vector evaluations) | {curvefit_ms:.1} | {theirs} |"
-    );
+    if !curvefit_ms.is_nan() {
+        println!(
+            "\n| curvefit, 1 M points, a·exp(−b·t) + c | magic (ms) | SciPy curve_fit (ms) |\n|---|---:|---:|\n\
+             | solver with a Rust model ({nfev} model-vector evaluations) | {curvefit_ms:.1} | {theirs} |"
+        );
+    }
     match py
         .as_ref()
         .and_then(|p| p.iter().find(|(k, _)| k == "version"))

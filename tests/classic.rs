@@ -172,6 +172,33 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// A scratch folder `name` holding a trial (`trial/`) and the lab's macro
+/// folder: the set-up of the port, translation and compare tests.
+fn lab_and_trial(name: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let dir = temp_dir(name);
+    let trial = dir.join("trial");
+    write_trial(&trial);
+    let lab = lab(&dir);
+    (dir, trial, lab)
+}
+
+/// The run succeeded, or its stderr says why not.
+fn succeeded(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Two written files hold the same text.
+fn same_text(a: &Path, b: &Path) {
+    assert_eq!(
+        std::fs::read_to_string(a).unwrap(),
+        std::fs::read_to_string(b).unwrap()
+    );
+}
+
 fn run_dump(script: &Path, data: &Path, macros: &Path, csv: &Path) -> std::process::Output {
     magic()
         .arg("run")
@@ -191,17 +218,10 @@ fn run_dump(script: &Path, data: &Path, macros: &Path, csv: &Path) -> std::proce
 
 #[test]
 fn a_lab_folder_runs_as_written_and_matches_an_independent_evaluation() {
-    let dir = temp_dir("lab");
-    let trial = dir.join("trial");
-    write_trial(&trial);
-    let lab = lab(&dir);
+    let (dir, trial, lab) = lab_and_trial("lab");
     let csv = dir.join("f.csv");
     let out = run_dump(&lab.join("drive.mac"), &trial, &lab, &csv);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let (header, rows) = read_csv(&csv);
     assert_eq!(
         header,
@@ -292,37 +312,20 @@ fn rhai_port(dir: &Path, shift: &str) -> (PathBuf, PathBuf) {
 
 #[test]
 fn the_classic_macros_and_their_rhai_port_give_identical_frames() {
-    let dir = temp_dir("port");
-    let trial = dir.join("trial");
-    write_trial(&trial);
-    let lab = lab(&dir);
+    let (dir, trial, lab) = lab_and_trial("port");
     let (port, drive) = rhai_port(&dir, "2");
     let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
     let out = run_dump(&lab.join("drive.mac"), &trial, &lab, &a);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let out = run_dump(&drive, &trial, &port, &b);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(
-        std::fs::read_to_string(&a).unwrap(),
-        std::fs::read_to_string(&b).unwrap()
-    );
+    succeeded(&out);
+    same_text(&a, &b);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn the_translation_runs_to_the_same_frames_as_its_input() {
-    let dir = temp_dir("translate");
-    let trial = dir.join("trial");
-    write_trial(&trial);
-    let lab = lab(&dir);
+    let (dir, trial, lab) = lab_and_trial("translate");
     let translated = dir.join("translated");
     let out = magic()
         .arg("translate")
@@ -331,11 +334,7 @@ fn the_translation_runs_to_the_same_frames_as_its_input() {
         .arg(&translated)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     // The drive script apart: a macro folder holds only macros.
     let script = dir.join("script");
     let out = magic()
@@ -347,11 +346,7 @@ fn the_translation_runs_to_the_same_frames_as_its_input() {
         .arg(&script)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let harm = std::fs::read_to_string(translated.join("harm.rhai")).unwrap();
     assert!(
         harm.starts_with("// macro harm th work out\n// out = sum"),
@@ -375,11 +370,7 @@ fn the_translation_runs_to_the_same_frames_as_its_input() {
     std::fs::write(translated.join("rscale.rhai"), SCALE_RHAI).unwrap();
     let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
     let out = run_dump(&lab.join("drive.mac"), &trial, &lab, &a);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     // A script goes to DIR/scripts: DIR itself stays a macro folder.
     let out = run_dump(
         &script.join("scripts").join("drive.rhai"),
@@ -387,24 +378,14 @@ fn the_translation_runs_to_the_same_frames_as_its_input() {
         &translated,
         &b,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(
-        std::fs::read_to_string(&a).unwrap(),
-        std::fs::read_to_string(&b).unwrap()
-    );
+    succeeded(&out);
+    same_text(&a, &b);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn compare_lists_where_a_port_departs() {
-    let dir = temp_dir("compare");
-    let trial = dir.join("trial");
-    write_trial(&trial);
-    let lab = lab(&dir);
+    let (dir, trial, lab) = lab_and_trial("compare");
     // A port that delays the arm angle 2.5 points instead of 2.
     let (port, drive) = rhai_port(&dir, "2.5");
     let out = magic()
@@ -422,11 +403,7 @@ fn compare_lists_where_a_port_departs() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let row = |frame: usize| -> String {
         stdout
             .lines()
@@ -458,11 +435,7 @@ fn compare_lists_where_a_port_departs() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert!(stdout.contains("\n0 of "), "{stdout}");
     // --check fails when a frame departs, and only then.
     let check = |drive: &Path, port: &Path| {
@@ -826,11 +799,7 @@ fn batch_and_syntax_magic_take_classic_scripts() {
         .arg(dir.join("trials").join("t2"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let summary = std::fs::read_to_string(dir.join("out").join("summary.csv")).unwrap();
     assert_eq!(
         summary.lines().filter(|l| l.contains(",ok,")).count(),
@@ -850,11 +819,7 @@ fn batch_and_syntax_magic_take_classic_scripts() {
         c.output().unwrap()
     };
     let out = run(Some("magic"));
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let out = run(None);
     assert!(
         !out.status.success(),
@@ -893,10 +858,7 @@ fn a_huge_or_binary_macro_file_is_refused_naming_it() {
 #[test]
 fn the_repl_runs_a_mac_file() {
     use std::io::Write;
-    let dir = temp_dir("repl");
-    let trial = dir.join("trial");
-    write_trial(&trial);
-    let lab = lab(&dir);
+    let (dir, trial, lab) = lab_and_trial("repl");
     let mut child = magic()
         .arg("repl")
         .arg("--data")
@@ -920,11 +882,7 @@ fn the_repl_runs_a_mac_file() {
         .unwrap();
     let out = child.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert!(
         stdout.lines().any(|l| l.trim() == (N - 2).to_string()),
         "{stdout}"

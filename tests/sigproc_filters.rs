@@ -14,20 +14,13 @@ use magic::dsp::iir_design::{self, BandType, FilterKind};
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
+mod common;
+
+use common::fixtures::{self, assert_close as close};
+
 fn records() -> &'static HashMap<String, Vec<f64>> {
     static R: OnceLock<HashMap<String, Vec<f64>>> = OnceLock::new();
-    R.get_or_init(|| {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/sigproc/");
-        let text = std::fs::read_to_string(format!("{dir}filters.txt")).unwrap();
-        text.lines()
-            .filter(|l| !l.starts_with('#') && !l.is_empty())
-            .map(|l| {
-                let mut it = l.split(' ');
-                let name = it.next().unwrap().to_string();
-                (name, it.map(|v| v.parse().unwrap()).collect())
-            })
-            .collect()
-    })
+    R.get_or_init(|| fixtures::records("filters.txt"))
 }
 
 fn rec(name: &str) -> &'static [f64] {
@@ -37,24 +30,7 @@ fn rec(name: &str) -> &'static [f64] {
 }
 
 fn x() -> Vec<f64> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/sigproc/x.txt");
-    std::fs::read_to_string(dir)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| l.parse().unwrap())
-        .collect()
-}
-
-fn close(name: &str, got: &[f64], want: &[f64], rel: f64) {
-    assert_eq!(got.len(), want.len(), "{name}: length");
-    let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= rel * scale,
-            "{name}[{i}]: {g} vs SciPy {w} (scale {scale})"
-        );
-    }
+    fixtures::column("x.txt")
 }
 
 const FS: f64 = 100.0;
@@ -92,6 +68,9 @@ fn designs() -> Vec<(&'static str, usize, Vec<f64>, BandType, FilterKind)> {
         ("bessel_band_3", 3, vec![5.0, 20.0], Pass, Bessel),
         ("bessel_stop_4", 4, vec![10.0, 25.0], Stop, Bessel),
         ("bessel_low_25", 25, vec![10.0], Low, Bessel),
+        ("bessel_low_51", 51, vec![10.0], Low, Bessel),
+        ("bessel_high_72", 72, vec![20.0], High, Bessel),
+        ("bessel_band_36", 36, vec![5.0, 20.0], Pass, Bessel),
     ]
 }
 
@@ -364,8 +343,6 @@ fn resample_fft_and_resample_poly_options_match_scipy() {
 }
 
 // ---- The commands, through a script session ----
-
-mod common;
 
 use magic::frames::XAxis;
 use magic::script::{Session, SessionOptions};

@@ -13,6 +13,8 @@
 
 mod common;
 
+use common::fixtures::{self, assert_rel, rel_err as rel, rows};
+
 use magic::dsp::allan::{self, DataType, Estimator, Taus};
 use magic::dsp::curvefit::{curvefit_within, CurveFitOptions};
 use magic::dsp::polyfit::{polyfit_full, CovMode};
@@ -22,40 +24,7 @@ use rhai::Dynamic;
 use std::path::PathBuf;
 
 fn fixture(name: &str) -> String {
-    let path = format!(
-        "{}/tests/fixtures/sigproc/fits/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-/// The rows of a fixture whose first word is `tag`, as numbers.
-fn rows(text: &str, tag: &str) -> Vec<Vec<f64>> {
-    text.lines()
-        .filter(|l| l.split_whitespace().next() == Some(tag))
-        .map(|l| {
-            l.split_whitespace()
-                .skip(1)
-                .map(|v| v.parse().unwrap_or_else(|e| panic!("{l}: {e}")))
-                .collect()
-        })
-        .collect()
-}
-
-fn rel(got: f64, want: f64) -> f64 {
-    if want == 0.0 {
-        got.abs()
-    } else {
-        ((got - want) / want).abs()
-    }
-}
-
-fn assert_rel(what: &str, got: f64, want: f64, tol: f64) {
-    assert!(
-        rel(got, want) <= tol,
-        "{what}: {got:e} vs {want:e} (relative error {:e} > {tol:e})",
-        rel(got, want)
-    );
+    fixtures::read(&format!("fits/{name}"))
 }
 
 struct Dirs {
@@ -971,8 +940,12 @@ fn curvefit_through_the_script_fits_misra1a_with_an_x_frame() {
     assert!(num(&m["nfev"]) >= 3.0);
     for (script, want) in [
         (
-            "curvefit(|x, p| p[0] * x, 1, [1.0], #{bounds: [0.0, 10.0]})",
-            "curvefit: bounds need scipy's trust-region-reflective method",
+            "curvefit(|x, p| p[0] * x, 1, [20.0], #{bounds: [0.0, 10.0]})",
+            "curvefit: p0[0] = 20 lies outside its bounds 0 … 10",
+        ),
+        (
+            "curvefit(|x, p| p[0] * x, 1, [1.0], #{bounds: [[0.0, 1.0], 10.0]})",
+            "curvefit: the lower bounds hold 2 values for 1 parameters",
         ),
         (
             "curvefit(|x, p| p[0] * exp(p[1] * x), 1, [1.0, 1.0], #{x: 2, maxfev: 3})",
@@ -1009,6 +982,7 @@ fn curvefit_matches_scipy_curve_fit_with_and_without_sigma() {
             sigma,
             absolute_sigma: absolute,
             maxfev: None,
+            bounds: None,
         };
         let fit = curvefit_within(
             &mut model,
@@ -1036,6 +1010,89 @@ fn curvefit_matches_scipy_curve_fit_with_and_without_sigma() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn curvefit_with_an_active_bound_meets_scipys_constrained_optimum() {
+    // make_curvefit_bounds.py: SciPy's curve_fit with bounds (its
+    // trust-region-reflective method) on curve_fit.txt's data, one bound
+    // active in each case (c ≤ 0.45 against a free optimum of 0.498; b ≥ 1.4
+    // against 1.310, with sigma), so the constrained optimum is not the
+    // free one and the bounded parameter sits on its bound.
+    let data = rows(&fixture("curve_fit.txt"), "data");
+    let text = fixture("curve_fit_bounds.txt");
+    let x: Vec<f64> = data.iter().map(|r| r[0]).collect();
+    let y: Vec<f64> = data.iter().map(|r| r[1]).collect();
+    let s: Vec<f64> = data.iter().map(|r| r[2]).collect();
+    let mut model = |x: f64, p: &[f64]| Ok(p[0] * (-p[1] * x).exp() + p[2]);
+    let inf = f64::INFINITY;
+    for (tag, lo, hi, sigma, bound) in [
+        (
+            "upper",
+            vec![0.0, 0.0, 0.0],
+            vec![10.0, 10.0, 0.45],
+            None,
+            (2, 0.45),
+        ),
+        (
+            "lower",
+            vec![-inf, 1.4, -inf],
+            vec![inf; 3],
+            Some(s.clone()),
+            (1, 1.4),
+        ),
+    ] {
+        let opts = CurveFitOptions {
+            sigma,
+            bounds: Some((lo, hi)),
+            ..Default::default()
+        };
+        let fit = curvefit_within(
+            &mut model,
+            &x,
+            &y,
+            &[1.0, 1.5, 0.0],
+            &opts,
+            &Default::default(),
+        )
+        .unwrap_or_else(|e| panic!("{tag}: {e}"));
+        assert_eq!(fit.p[bound.0], bound.1, "{tag}: the bound holds exactly");
+        let want_p = &rows(&text, &format!("{tag}_p"))[0];
+        for i in 0..3 {
+            // SciPy's TRF stops at its tolerances (1e-8), and sits within
+            // rounding of the bound (0.4499999999999978).
+            assert_rel(&format!("{tag} p{i}"), fit.p[i], want_p[i], 1e-6);
+        }
+        let want_cov = rows(&text, &format!("{tag}_cov"));
+        let cov = fit.cov.unwrap_or_else(|| panic!("{tag}: no covariance"));
+        for i in 0..3 {
+            for j in 0..3 {
+                // One-sided differences at slightly different points.
+                assert_rel(
+                    &format!("{tag} cov[{i}][{j}]"),
+                    cov[i][j],
+                    want_cov[i][j],
+                    1e-4,
+                );
+            }
+        }
+    }
+    // The same through a script, the lower bounds as one number for every
+    // parameter (−1e9: inactive, as SciPy's 0 is), the upper as an array.
+    let d = dirs("curvefit_bounds");
+    let mut sess = session(&d);
+    put(&sess, 1, &y, x[1] - x[0]);
+    let m = run(
+        &mut sess,
+        "curvefit(|x, p| p[0] * exp(-p[1] * x) + p[2], 1, [1.0, 1.5, 0.0], \
+         #{bounds: [-1e9, [10.0, 10.0, 0.45]]})",
+    );
+    let p = array(&m.clone_cast::<rhai::Map>()["p"]);
+    let want_p = &rows(&text, "upper_p")[0];
+    assert_eq!(p[2], 0.45, "{p:?}");
+    for i in 0..3 {
+        assert_rel(&format!("script p{i}"), p[i], want_p[i], 1e-6);
     }
 }
 

@@ -6,29 +6,12 @@
 use filter::Band;
 use magic::dsp::{correlate, filter, fit, resample, welch};
 
-fn fixture(name: &str) -> Vec<f64> {
-    let path = format!(
-        "{}/tests/fixtures/sigproc/{name}.txt",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{path}: {e}"))
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| l.parse().unwrap_or_else(|e| panic!("{path}: {l}: {e}")))
-        .collect()
-}
+mod common;
 
-/// Every value within `rel` of the largest magnitude of the reference.
-fn assert_close(name: &str, got: &[f64], want: &[f64], rel: f64) {
-    assert_eq!(got.len(), want.len(), "{name}: length");
-    let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= rel * scale,
-            "{name}[{i}]: {g} vs SciPy {w} (scale {scale})"
-        );
-    }
+use common::fixtures::{self, assert_close};
+
+fn fixture(name: &str) -> Vec<f64> {
+    fixtures::column(&format!("{name}.txt"))
 }
 
 const FS: f64 = 100.0;

@@ -10,6 +10,8 @@
 
 mod common;
 
+use common::fixtures::{self, assert_close};
+
 use magic::budget::Budget;
 use magic::dsp::interp1d::{interp1d_within, Bc, Kind, Outside};
 use magic::dsp::lags::{xcorr_with, Mode, Normalize};
@@ -26,9 +28,8 @@ use std::sync::OnceLock;
 fn fixtures() -> &'static HashMap<String, Vec<f64>> {
     static F: OnceLock<HashMap<String, Vec<f64>>> = OnceLock::new();
     F.get_or_init(|| {
-        let dir = format!("{}/tests/fixtures/sigproc", env!("CARGO_MANIFEST_DIR"));
         let mut m = HashMap::new();
-        let text = std::fs::read_to_string(format!("{dir}/spectra_fixtures.txt")).unwrap();
+        let text = fixtures::read("spectra_fixtures.txt");
         for line in text.lines().filter(|l| !l.starts_with('#')) {
             let mut parts = line.split('\t');
             let name = parts.next().unwrap().to_string();
@@ -42,13 +43,7 @@ fn fixtures() -> &'static HashMap<String, Vec<f64>> {
             m.insert(name, values);
         }
         for name in ["x", "y"] {
-            let v = std::fs::read_to_string(format!("{dir}/{name}.txt"))
-                .unwrap()
-                .lines()
-                .filter(|l| !l.starts_with('#'))
-                .map(|l| l.parse().unwrap())
-                .collect();
-            m.insert(name.to_string(), v);
+            m.insert(name.to_string(), fixtures::column(&format!("{name}.txt")));
         }
         m
     })
@@ -58,18 +53,6 @@ fn fx(name: &str) -> &'static [f64] {
     fixtures()
         .get(name)
         .unwrap_or_else(|| panic!("no fixture {name}"))
-}
-
-/// Every value within `rel` of the largest magnitude of the reference.
-fn assert_close(name: &str, got: &[f64], want: &[f64], rel: f64) {
-    assert_eq!(got.len(), want.len(), "{name}: length");
-    let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= rel * scale,
-            "{name}[{i}]: {g} vs SciPy {w} (scale {scale})"
-        );
-    }
 }
 
 const FS: f64 = 100.0;

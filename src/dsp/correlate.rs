@@ -86,19 +86,78 @@ pub fn xcorr(a: &[f64], b: &[f64]) -> Result<Vec<f64>, DspError> {
 pub fn xcorr_within(a: &[f64], b: &[f64], budget: &Budget) -> Result<Vec<f64>, DspError> {
     check(a, b)?;
     let full = a.len() + b.len() - 1;
-    let len = fft_len(a.len(), b.len(), 2, 8 * full as u64, budget)?;
+    let len = fft_len(a.len(), b.len(), 2, 8 * full as u64, budget)?.max(4);
     let mut meter = budget.meter();
-    let mut c = cross_spectrum(a, b, len, &mut meter)?;
-    FftPlanner::<f64>::new()
-        .plan_fft_inverse(len)
-        .process(&mut c);
-    meter.check()?;
-    let scale = 1.0 / len as f64;
+    let c = circular_correlation(a, b, len, &mut meter)?;
     let neg = a.len() - 1;
     Ok(budget.collect("the correlation", full, 1, |i| {
         let lag = i as i64 - neg as i64;
-        c[lag.rem_euclid(len as i64) as usize].re * scale
+        c[lag.rem_euclid(len as i64) as usize]
     })?)
+}
+
+/// The circular correlation c[j] = Σ a[i] b[i + j] (mod `len`, `len` even
+/// and at least the full length) of two real signals by two transforms
+/// instead of three: one complex transform of a + ib gives both spectra
+/// (by conjugate symmetry), and the real result comes from a half-length
+/// inverse (even samples as real parts, odd as imaginary), as SciPy's
+/// real FFTs save the same work.
+fn circular_correlation(
+    a: &[f64],
+    b: &[f64],
+    len: usize,
+    meter: &mut Meter,
+) -> Result<Vec<f64>, DspError> {
+    let mut x: Vec<C64> = Vec::with_capacity(len);
+    x.extend((0..len).map(|i| {
+        C64::new(
+            a.get(i).copied().unwrap_or(0.0),
+            b.get(i).copied().unwrap_or(0.0),
+        )
+    }));
+    meter.check()?;
+    let mut planner = FftPlanner::<f64>::new();
+    planner.plan_fft_forward(len).process(&mut x);
+    meter.check()?;
+    // C[k] = conj(A[k]) B[k], A = (X[k] + conj X[−k]) / 2,
+    // B = (X[k] − conj X[−k]) / 2i; k and −k together, in place.
+    let cross = |xk: C64, xm: C64| {
+        let ak = (xk + xm.conj()) * 0.5;
+        let bk = (xk - xm.conj()) * C64::new(0.0, -0.5);
+        ak.conj() * bk
+    };
+    for k in 0..=len / 2 {
+        let m = (len - k) % len;
+        let (xk, xm) = (x[k], x[m]);
+        x[k] = cross(xk, xm);
+        x[m] = cross(xm, xk);
+    }
+    // Z[k] = (C[k] + C[k + L/2]) + i w^k (C[k] − C[k + L/2]), w = e^{2πi/L},
+    // the twiddles as a coarse table times a fine one.
+    let half = len / 2;
+    const FINE: usize = 1024;
+    let step = 2.0 * std::f64::consts::PI / len as f64;
+    let fine: Vec<C64> = (0..FINE)
+        .map(|j| C64::from_polar(1.0, step * j as f64))
+        .collect();
+    let coarse: Vec<C64> = (0..half.div_ceil(FINE))
+        .map(|j| C64::from_polar(1.0, step * (j * FINE) as f64))
+        .collect();
+    for k in 0..half {
+        let w = coarse[k / FINE] * fine[k % FINE];
+        let (lo, hi) = (x[k], x[k + half]);
+        x[k] = (lo + hi) + C64::new(0.0, 1.0) * w * (lo - hi);
+    }
+    meter.check()?;
+    planner.plan_fft_inverse(half).process(&mut x[..half]);
+    meter.check()?;
+    let scale = 1.0 / len as f64;
+    let mut c = Vec::with_capacity(len);
+    for z in &x[..half] {
+        c.push(z.re * scale);
+        c.push(z.im * scale);
+    }
+    Ok(c)
 }
 
 /// A lag estimate: `lag` samples (positive when `b` lags `a`) and the

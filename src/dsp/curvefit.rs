@@ -15,6 +15,17 @@
 //! whole model vector (the Jacobian's columns included), as SciPy's
 //! `infodict["nfev"]`, and `maxfev` (default 200·(n + 1), SciPy's) bounds it.
 //! Each evaluation of the model at one x ticks the budget's meter.
+//!
+//! With `bounds` (SciPy switches to trust-region-reflective then) the same
+//! solver runs as an active-set method reaching the same constrained
+//! optimum: the free parameters are fitted with the model seeing them
+//! clamped to their bounds; one that ends on a bound is fixed there and
+//! the rest refitted; a fixed one whose gradient points back inside is
+//! freed again; done when no bound is crossed and every fixed one's
+//! gradient points outward (the Karush–Kuhn–Tucker conditions). Forward
+//! differences step inward at an upper bound, as SciPy's
+//! `approx_derivative` does, and the covariance is SciPy's, from the
+//! Jacobian of all the parameters at the solution.
 
 use super::DspError;
 use crate::budget::{Budget, Meter};
@@ -31,6 +42,9 @@ pub struct CurveFitOptions {
     pub absolute_sigma: bool,
     /// The most model-vector evaluations (SciPy's default when `None`).
     pub maxfev: Option<usize>,
+    /// Lower and upper bounds of each parameter (±∞ for none); `None` is
+    /// unbounded.
+    pub bounds: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// The fitted parameters and their covariance.
@@ -51,8 +65,8 @@ pub type ModelError = String;
 /// The model a fit calls: f(x, p), or the caller's error.
 pub type ModelFn<'m> = dyn FnMut(f64, &[f64]) -> Result<f64, ModelError> + 'm;
 
-struct State<'m> {
-    model: &'m mut ModelFn<'m>,
+struct State<'r, 'm> {
+    model: &'r mut ModelFn<'m>,
     meter: Meter,
     nfev: usize,
     maxfev: usize,
@@ -62,17 +76,42 @@ struct State<'m> {
     last: Option<(Vec<f64>, DVector<f64>)>,
 }
 
-struct Problem<'a, 'm> {
+/// The parameters the solver moves (`free`, indices into the whole
+/// vector) and where the others are held (`base`); the model sees the free
+/// ones clamped to their bounds.
+struct Mapping<'a> {
+    base: Vec<f64>,
+    free: Vec<usize>,
+    lo: &'a [f64],
+    hi: &'a [f64],
+}
+
+impl Mapping<'_> {
+    /// The whole parameter vector for the solver's `q`.
+    fn full(&self, q: &[f64]) -> Vec<f64> {
+        let mut p = self.base.clone();
+        for (k, &j) in self.free.iter().enumerate() {
+            p[j] = q[k].clamp(self.lo[j], self.hi[j]);
+        }
+        p
+    }
+}
+
+struct Problem<'a, 'r, 'm> {
     x: &'a [f64],
     y: &'a [f64],
     sigma: Option<&'a [f64]>,
+    map: Mapping<'a>,
     p: DVector<f64>,
-    state: RefCell<State<'m>>,
+    state: RefCell<State<'r, 'm>>,
 }
 
-impl Problem<'_, '_> {
-    /// The weighted residual vector at `p`, counted as one evaluation.
-    fn eval(&self, p: &[f64], count: bool) -> Option<DVector<f64>> {
+impl Problem<'_, '_, '_> {
+    /// The weighted residual vector at the solver's `q`, counted as one
+    /// evaluation.
+    fn eval(&self, q: &[f64], count: bool) -> Option<DVector<f64>> {
+        let full = self.map.full(q);
+        let p = full.as_slice();
         let mut st = self.state.borrow_mut();
         if st.error.is_some() {
             return None;
@@ -125,6 +164,12 @@ impl Problem<'_, '_> {
         let mut q = p.to_vec();
         for c in 0..p.len() {
             let h = if p[c] == 0.0 { eps } else { eps * p[c].abs() };
+            // Inward at an upper bound (SciPy's two-point scheme).
+            let h = if p[c] + h > self.map.hi[self.map.free[c]] {
+                -h
+            } else {
+                h
+            };
             q[c] = p[c] + h;
             let r = self.eval(&q, count)?;
             q[c] = p[c];
@@ -137,7 +182,7 @@ impl Problem<'_, '_> {
     }
 }
 
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
+impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_, '_> {
     type ResidualStorage = Owned<f64, Dyn>;
     type JacobianStorage = Owned<f64, Dyn, Dyn>;
     type ParameterStorage = Owned<f64, Dyn>;
@@ -210,21 +255,188 @@ pub fn curvefit_within(
             "maxfev is 0: allow at least one evaluation".into(),
         ));
     }
+    let (lo, hi) = match &options.bounds {
+        Some((lo, hi)) => {
+            check_bounds(lo, hi, p0)?;
+            (lo.clone(), hi.clone())
+        }
+        None => (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]),
+    };
     // The Jacobian (m × n), the QR work of the solver (about as much again)
     // and a few residual vectors.
     budget.check_items::<f64>(
         "the fit's Jacobian",
         (m as u64).saturating_mul(2 * n as u64 + 6),
     )?;
+    let sigma = options.sigma.as_deref();
+    let mut nfev = 0;
+    let mut p = p0.to_vec();
+    if options.bounds.is_none() {
+        p = solve(
+            model,
+            x,
+            y,
+            sigma,
+            Mapping {
+                base: p,
+                free: (0..n).collect(),
+                lo: &lo,
+                hi: &hi,
+            },
+            &mut nfev,
+            maxfev,
+            budget,
+        )?;
+    } else {
+        let mut fixed = vec![false; n];
+        // Each round fixes or frees at least one parameter; the rounds are
+        // bounded so a fit that cycles between two sets ends.
+        for _round in 0..=4 * n + 4 {
+            let free: Vec<usize> = (0..n).filter(|&j| !fixed[j]).collect();
+            if !free.is_empty() {
+                p = solve(
+                    &mut *model,
+                    x,
+                    y,
+                    sigma,
+                    Mapping {
+                        base: p,
+                        free: free.clone(),
+                        lo: &lo,
+                        hi: &hi,
+                    },
+                    &mut nfev,
+                    maxfev,
+                    budget,
+                )?;
+            }
+            let mut crossed = false;
+            for &j in &free {
+                if p[j] <= lo[j] || p[j] >= hi[j] {
+                    p[j] = p[j].clamp(lo[j], hi[j]);
+                    fixed[j] = true;
+                    crossed = true;
+                }
+            }
+            if crossed {
+                continue;
+            }
+            // The gradient Jᵀr of the held ones: one that points inside
+            // (the cost falls going in) is freed.
+            let (r, j) = at_solution(&mut *model, x, y, sigma, &p, &lo, &hi, budget)?;
+            let mut freed = false;
+            for k in 0..n {
+                if !fixed[k] {
+                    continue;
+                }
+                let g: f64 = (0..m).map(|i| j[(i, k)] * r[i]).sum();
+                if (p[k] == lo[k] && g < 0.0) || (p[k] == hi[k] && g > 0.0) {
+                    fixed[k] = false;
+                    freed = true;
+                }
+            }
+            if !freed {
+                break;
+            }
+        }
+    }
+    if let Some(i) = p.iter().position(|v| !v.is_finite()) {
+        return Err(DspError::Argument(format!(
+            "the fit diverged: p[{i}] would be {}",
+            p[i]
+        )));
+    }
+    // The residuals and the Jacobian at the solution, not counted in nfev
+    // (SciPy's covariance comes from the fit's last Jacobian).
+    let (r, j) = at_solution(model, x, y, sigma, &p, &lo, &hi, budget)?;
+    if let Some(i) = r.iter().position(|v| !v.is_finite()) {
+        return Err(DspError::Argument(format!(
+            "the model is not finite at the solution (point {})",
+            i + 1
+        )));
+    }
+    let cost: f64 = r.iter().map(|v| v * v).sum();
+    let rms = {
+        let s: f64 = r
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let d = options.sigma.as_ref().map_or(*v, |s| v * s[i]);
+                d * d
+            })
+            .sum();
+        (s / m as f64).sqrt()
+    };
+    if !(rms.is_finite() && cost.is_finite()) {
+        return Err(DspError::Argument(
+            "the residuals overflow at the solution (values too large to square)".into(),
+        ));
+    }
+    let cov = covariance(&j, cost, m, n, options.absolute_sigma);
+    Ok(CurveFit {
+        p,
+        cov,
+        residual_rms: rms,
+        nfev,
+    })
+}
+
+/// SciPy's checks of `bounds`: one pair per parameter, each lower below
+/// its upper, p0 inside.
+fn check_bounds(lo: &[f64], hi: &[f64], p0: &[f64]) -> Result<(), DspError> {
+    let n = p0.len();
+    if lo.len() != n || hi.len() != n {
+        return Err(DspError::Argument(format!(
+            "bounds hold {} lower and {} upper values for {n} parameters",
+            lo.len(),
+            hi.len()
+        )));
+    }
+    for j in 0..n {
+        if lo[j].is_nan() || hi[j].is_nan() || lo[j] >= hi[j] {
+            return Err(DspError::Argument(format!(
+                "the bounds of p[{j}] are {} … {}: each lower bound must be below its upper",
+                super::num(lo[j]),
+                super::num(hi[j])
+            )));
+        }
+        if !(lo[j] <= p0[j] && p0[j] <= hi[j]) {
+            return Err(DspError::Argument(format!(
+                "p0[{j}] = {} lies outside its bounds {} … {} (p0 must be feasible)",
+                super::num(p0[j]),
+                super::num(lo[j]),
+                super::num(hi[j])
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// One Levenberg–Marquardt solve of the free parameters of `map`, adding
+/// its evaluations to `nfev` (the whole fit's count, `maxfev` its limit);
+/// the whole parameter vector at its end.
+#[allow(clippy::too_many_arguments)]
+fn solve(
+    model: &mut ModelFn<'_>,
+    x: &[f64],
+    y: &[f64],
+    sigma: Option<&[f64]>,
+    map: Mapping<'_>,
+    nfev: &mut usize,
+    maxfev: usize,
+    budget: &Budget,
+) -> Result<Vec<f64>, DspError> {
+    let q0: Vec<f64> = map.free.iter().map(|&j| map.base[j]).collect();
     let problem = Problem {
         x,
         y,
-        sigma: options.sigma.as_deref(),
-        p: DVector::from_column_slice(p0),
+        sigma,
+        map,
+        p: DVector::from_column_slice(&q0),
         state: RefCell::new(State {
             model,
             meter: budget.meter(),
-            nfev: 0,
+            nfev: *nfev,
             maxfev,
             error: None,
             last: None,
@@ -256,62 +468,66 @@ pub fn curvefit_within(
             return Err(DspError::Argument(format!("the fit stopped: {other:?}")));
         }
     }
-    let p: Vec<f64> = problem.p.iter().copied().collect();
-    if let Some(i) = p.iter().position(|v| !v.is_finite()) {
+    *nfev = problem.state.borrow().nfev;
+    let q: Vec<f64> = problem.p.iter().copied().collect();
+    if let Some(i) = q.iter().position(|v| !v.is_finite()) {
         return Err(DspError::Argument(format!(
-            "the fit diverged: p[{i}] would be {}",
-            p[i]
+            "the fit diverged: p[{}] would be {}",
+            problem.map.free[i], q[i]
         )));
     }
-    let nfev = problem.state.borrow().nfev;
-    // The residuals and the Jacobian at the solution, not counted in nfev
-    // (SciPy's covariance comes from the fit's last Jacobian).
-    let r = problem.eval(&p, false).ok_or_else(|| {
-        problem
-            .state
-            .borrow_mut()
-            .error
-            .take()
-            .unwrap_or_else(|| DspError::Argument("the model failed at the solution".into()))
-    })?;
-    if let Some(i) = r.iter().position(|v| !v.is_finite()) {
-        return Err(DspError::Argument(format!(
-            "the model is not finite at the solution (point {})",
-            i + 1
-        )));
-    }
-    let j = problem.jacobian_at(&p, false).ok_or_else(|| {
-        problem
-            .state
-            .borrow_mut()
-            .error
-            .take()
-            .unwrap_or_else(|| DspError::Argument("the model failed at the solution".into()))
-    })?;
-    let cost: f64 = r.iter().map(|v| v * v).sum();
-    let rms = {
-        let s: f64 = r
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let d = options.sigma.as_ref().map_or(*v, |s| v * s[i]);
-                d * d
-            })
-            .sum();
-        (s / m as f64).sqrt()
+    Ok(problem.map.full(&q))
+}
+
+/// The error a model left in `problem`, or a general one.
+fn failed(problem: &Problem<'_, '_, '_>) -> DspError {
+    problem
+        .state
+        .borrow_mut()
+        .error
+        .take()
+        .unwrap_or_else(|| DspError::Argument("the model failed at the solution".into()))
+}
+
+/// The weighted residuals and the Jacobian of every parameter at `p`
+/// (not counted in nfev).
+#[allow(clippy::too_many_arguments)]
+fn at_solution(
+    model: &mut ModelFn<'_>,
+    x: &[f64],
+    y: &[f64],
+    sigma: Option<&[f64]>,
+    p: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    budget: &Budget,
+) -> Result<(DVector<f64>, DMatrix<f64>), DspError> {
+    let problem = Problem {
+        x,
+        y,
+        sigma,
+        map: Mapping {
+            base: p.to_vec(),
+            free: (0..p.len()).collect(),
+            lo,
+            hi,
+        },
+        p: DVector::from_column_slice(p),
+        state: RefCell::new(State {
+            model,
+            meter: budget.meter(),
+            nfev: 0,
+            maxfev: usize::MAX,
+            error: None,
+            last: None,
+        }),
     };
-    if !(rms.is_finite() && cost.is_finite()) {
-        return Err(DspError::Argument(
-            "the residuals overflow at the solution (values too large to square)".into(),
-        ));
-    }
-    let cov = covariance(&j, cost, m, n, options.absolute_sigma);
-    Ok(CurveFit {
-        p,
-        cov,
-        residual_rms: rms,
-        nfev,
-    })
+    let r = problem.eval(p, false).ok_or_else(|| failed(&problem))?;
+    problem.state.borrow_mut().last = Some((p.to_vec(), r.clone()));
+    let j = problem
+        .jacobian_at(p, false)
+        .ok_or_else(|| failed(&problem))?;
+    Ok((r, j))
 }
 
 /// (JᵀJ)⁻¹ by the SVD of J (so a rank-deficient J is seen, not inverted),

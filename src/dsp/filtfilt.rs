@@ -80,18 +80,64 @@ fn run(
         }
         return Ok(out);
     }
-    for chunk in x.chunks(1 << 12) {
-        meter.tick((chunk.len() * n) as u64)?;
-        for &xv in chunk {
-            let y = b[0] * xv + z[0];
-            for k in 1..n - 1 {
-                z[k - 1] = b[k] * xv - a[k] * y + z[k];
+    // Common orders with the coefficients and states in fixed arrays (in
+    // registers); the same arithmetic in the same order as the general loop.
+    match n {
+        2 => run_fixed::<2>(b, a, x, z, meter, &mut out)?,
+        3 => run_fixed::<3>(b, a, x, z, meter, &mut out)?,
+        4 => run_fixed::<4>(b, a, x, z, meter, &mut out)?,
+        5 => run_fixed::<5>(b, a, x, z, meter, &mut out)?,
+        6 => run_fixed::<6>(b, a, x, z, meter, &mut out)?,
+        7 => run_fixed::<7>(b, a, x, z, meter, &mut out)?,
+        8 => run_fixed::<8>(b, a, x, z, meter, &mut out)?,
+        9 => run_fixed::<9>(b, a, x, z, meter, &mut out)?,
+        _ => {
+            for chunk in x.chunks(1 << 12) {
+                meter.tick((chunk.len() * n) as u64)?;
+                for &xv in chunk {
+                    let y = b[0] * xv + z[0];
+                    for k in 1..n - 1 {
+                        z[k - 1] = b[k] * xv - a[k] * y + z[k];
+                    }
+                    z[n - 2] = b[n - 1] * xv - a[n - 1] * y;
+                    out.push(y);
+                }
             }
-            z[n - 2] = b[n - 1] * xv - a[n - 1] * y;
-            out.push(y);
         }
     }
     Ok(out)
+}
+
+/// [`run`]'s loop for `N` coefficients (N ≥ 2).
+#[inline(always)]
+fn run_fixed<const N: usize>(
+    b: &[f64],
+    a: &[f64],
+    x: &[f64],
+    z: &mut [f64],
+    meter: &mut crate::budget::Meter,
+    out: &mut Vec<f64>,
+) -> Result<(), DspError> {
+    let mut bb = [0.0; N];
+    let mut aa = [0.0; N];
+    bb.copy_from_slice(&b[..N]);
+    aa.copy_from_slice(&a[..N]);
+    // One state more than used, so the update below needs no special last.
+    let mut zz = [0.0; N];
+    zz[..N - 1].copy_from_slice(&z[..N - 1]);
+    for chunk in x.chunks(1 << 12) {
+        meter.tick((chunk.len() * N) as u64)?;
+        for &xv in chunk {
+            let y = bb[0] * xv + zz[0];
+            for k in 1..N - 1 {
+                zz[k - 1] = bb[k] * xv - aa[k] * y + zz[k];
+            }
+            zz[N - 2] = bb[N - 1] * xv - aa[N - 1] * y;
+            out.push(y);
+        }
+    }
+    z[..N - 1].copy_from_slice(&zz[..N - 1]);
+    Ok(())
 }
 
 /// `scipy.signal.lfilter(b, a, x, zi=zi)`: the output and the final

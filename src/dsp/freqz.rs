@@ -53,8 +53,29 @@ pub fn freqz_within(design: &Design, n: usize, budget: &Budget) -> Result<Vec<C6
             b.len() + a.len()
         }
     };
-    // The response and, from it, the gain and phase frames.
+    // The response and, from it, the gain and phase frames (or the FIR's
+    // transform of 2n points).
     budget.check_items::<C64>("the frequency response", 2 * n as u64)?;
+    if let Design::Ba(b, a) = design {
+        if a.len() == 1 && b.len() <= 2 * n {
+            // An FIR on SciPy's grid is the first n bins of its 2n-point
+            // transform, as SciPy computes it (rfft(b, 2N)[:N] / a).
+            let mut h = vec![C64::new(0.0, 0.0); 2 * n];
+            for (v, &c) in h.iter_mut().zip(b) {
+                v.re = c;
+            }
+            budget.check_time()?;
+            rustfft::FftPlanner::<f64>::new()
+                .plan_fft_forward(2 * n)
+                .process(&mut h);
+            h.truncate(n);
+            let a0 = a[0];
+            for v in h.iter_mut() {
+                *v /= a0;
+            }
+            return Ok(h);
+        }
+    }
     Ok(
         budget.collect("the frequency response", n, work as u64, |k| {
             let w = PI * k as f64 / n as f64;

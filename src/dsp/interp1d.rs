@@ -269,10 +269,11 @@ fn quadratic_spline(
     // pivoting (a B-spline collocation matrix is totally positive).
     const W: usize = 5;
     let mut band = vec![[0.0f64; W]; n]; // band[j][k] is column j + k − 2
+    let mut l = 2;
     for (j, row) in band.iter_mut().enumerate() {
         meter.tick(16)?;
-        let l = interval(&t, 2, n, xs[j]);
-        let basis = basis_funs(&t, l, 2, xs[j]);
+        l = interval_near(&t, 2, n, xs[j], l);
+        let basis = basis_funs::<3>(&t, l, xs[j]);
         for (r, v) in basis.iter().enumerate() {
             let col = l - 2 + r;
             let k = (col + 2) as i64 - j as i64;
@@ -331,14 +332,28 @@ fn interval(t: &[f64], k: usize, ncoef: usize, x: f64) -> usize {
     l.saturating_sub(1).clamp(k, ncoef - 1)
 }
 
-/// The k + 1 B-splines of degree k nonzero on interval l, at x (Cox–de
-/// Boor; The NURBS Book A2.2).
-fn basis_funs(t: &[f64], l: usize, k: usize, x: f64) -> Vec<f64> {
-    let mut n = vec![0.0; k + 1];
-    let mut left = vec![0.0; k + 1];
-    let mut right = vec![0.0; k + 1];
+/// [`interval`], looking first at `hint` and the interval after it (points
+/// in order cost O(1) each instead of a bisection of every knot).
+fn interval_near(t: &[f64], k: usize, ncoef: usize, x: f64, hint: usize) -> usize {
+    let fits = |l: usize| (l == k || t[l] <= x) && (l == ncoef - 1 || x < t[l + 1]);
+    let h = hint.clamp(k, ncoef - 1);
+    if fits(h) {
+        h
+    } else if h < ncoef - 1 && fits(h + 1) {
+        h + 1
+    } else {
+        interval(t, k, ncoef, x)
+    }
+}
+
+/// The K B-splines of degree K − 1 nonzero on interval l, at x (Cox–de
+/// Boor; The NURBS Book A2.2), in arrays (no allocation per point).
+fn basis_funs<const K: usize>(t: &[f64], l: usize, x: f64) -> [f64; K] {
+    let mut n = [0.0; K];
+    let mut left = [0.0; K];
+    let mut right = [0.0; K];
     n[0] = 1.0;
-    for j in 1..=k {
+    for j in 1..K {
         left[j] = x - t[l + 1 - j];
         right[j] = t[l + j] - x;
         let mut saved = 0.0;
@@ -425,6 +440,7 @@ pub fn interp1d_within(
         last: 0,
     };
     let mut out = Vec::with_capacity(at.len());
+    let mut quad_hint = 2;
     for (k, &x0) in at.iter().enumerate() {
         meter.tick(8)?;
         let below = x0 < first;
@@ -521,8 +537,9 @@ pub fn interp1d_within(
             }
             Kind::Quadratic => {
                 let (t, c) = quad.as_ref().expect("made above");
-                let l = interval(t, 2, n, x);
-                let b = basis_funs(t, l, 2, x);
+                let l = interval_near(t, 2, n, x, quad_hint);
+                quad_hint = l;
+                let b = basis_funs::<3>(t, l, x);
                 (0..3).map(|r| c[l - 2 + r] * b[r]).sum()
             }
         };

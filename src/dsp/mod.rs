@@ -17,11 +17,13 @@
 //! them; the plain names run them with `Budget::unlimited()`.
 
 pub mod allan;
+pub mod bessel;
 pub mod butterworth;
 pub mod correlate;
 pub mod curvefit;
 pub mod decimate;
 pub mod delay;
+pub mod elliptic;
 pub mod filter;
 pub mod filtfilt;
 pub mod fir;
@@ -35,12 +37,14 @@ pub mod oscillator;
 pub mod periodogram;
 pub mod polyfit;
 pub mod resample;
+pub mod sections;
 pub mod sine_errors;
 pub mod sine_fit;
 pub mod smooth;
 pub mod spectrum;
 pub mod welch;
 pub mod window;
+pub mod zpk;
 
 /// An invalid argument to a signal-processing function.
 #[derive(Debug, thiserror::Error, PartialEq)]

@@ -94,13 +94,31 @@ pub fn window_of(k: usize) -> (usize, usize) {
     (k / 2, (k.max(1) - 1) / 2)
 }
 
-/// `movmean`/`movmedian(x, [kb kf], 'Endpoints', …)`.
+/// `movmean`/`movmedian(x, [kb kf], 'Endpoints', …)` (MATLAB's default
+/// "includenan": a window holding a NaN gives NaN).
 pub fn moving_within(
     x: &[f64],
     kb: usize,
     kf: usize,
     endpoints: Endpoints,
     median: bool,
+    budget: &Budget,
+) -> Result<Vec<f64>, DspError> {
+    moving_nan_within(x, kb, kf, endpoints, median, false, budget)
+}
+
+/// [`moving_within`] with MATLAB's NaN flag: `omitnan` false
+/// ("includenan") makes a window holding a NaN give NaN; true leaves the
+/// NaNs out (a window of NaNs only gives NaN). `Endpoints::Fill(f64::NAN)`
+/// is MATLAB's "fill". Without NaN in `x` both flags give the same values,
+/// by the same arithmetic.
+pub fn moving_nan_within(
+    x: &[f64],
+    kb: usize,
+    kf: usize,
+    endpoints: Endpoints,
+    median: bool,
+    omitnan: bool,
     budget: &Budget,
 ) -> Result<Vec<f64>, DspError> {
     let n = x.len();
@@ -127,24 +145,36 @@ pub fn moving_within(
     if median {
         let mut sorted: Vec<f64> = Vec::with_capacity(window.min(n));
         let (mut lo, mut hi) = (0usize, 0usize);
+        // NaNs in the window: kept out of the sorted values, counted.
+        let mut nans = 0usize;
         for i in 0..n {
             meter.tick(sorted.len() as u64 + 1)?;
             let want_lo = i.saturating_sub(kb);
             let want_hi = (i + kf).min(n - 1) + 1;
             while hi < want_hi {
                 let v = x[hi];
-                let at = sorted.partition_point(|&s| s < v);
-                sorted.insert(at, v);
+                if v.is_nan() {
+                    nans += 1;
+                } else {
+                    let at = sorted.partition_point(|&s| s < v);
+                    sorted.insert(at, v);
+                }
                 hi += 1;
             }
             while lo < want_lo {
                 let v = x[lo];
-                let at = sorted.partition_point(|&s| s < v);
-                sorted.remove(at);
+                if v.is_nan() {
+                    nans -= 1;
+                } else {
+                    let at = sorted.partition_point(|&s| s < v);
+                    sorted.remove(at);
+                }
                 lo += 1;
             }
             let m = sorted.len();
-            let med = if m % 2 == 1 {
+            let med = if m == 0 || (nans > 0 && !omitnan) {
+                f64::NAN
+            } else if m % 2 == 1 {
                 sorted[m / 2]
             } else {
                 0.5 * (sorted[m / 2 - 1] + sorted[m / 2])
@@ -152,12 +182,26 @@ pub fn moving_within(
             out.push(med);
         }
     } else {
-        // Compensated prefix sums: each mean a difference of two sums.
+        // Compensated prefix sums: each mean a difference of two sums. NaNs
+        // count as 0 in the sums and are counted apart (their prefix counts
+        // are made only when the signal holds one).
+        let any_nan = x.iter().any(|v| v.is_nan());
+        let mut nan_prefix: Vec<usize> = Vec::new();
+        if any_nan {
+            budget.check_items::<usize>("the NaN counts", n as u64 + 1)?;
+            nan_prefix.reserve(n + 1);
+            nan_prefix.push(0);
+            for &v in x {
+                let last = *nan_prefix.last().expect("pushed");
+                nan_prefix.push(last + usize::from(v.is_nan()));
+            }
+        }
         let mut prefix = Vec::with_capacity(n + 1);
         let (mut sum, mut comp) = (0.0f64, 0.0f64);
         prefix.push(0.0);
         for &v in x {
             meter.tick(1)?;
+            let v = if v.is_nan() { 0.0 } else { v };
             let t = sum + v;
             if sum.abs() >= v.abs() {
                 comp += (sum - t) + v;
@@ -171,7 +215,17 @@ pub fn moving_within(
             meter.tick(1)?;
             let lo = i.saturating_sub(kb);
             let hi = (i + kf).min(n - 1);
-            out.push((prefix[hi + 1] - prefix[lo]) / (hi + 1 - lo) as f64);
+            let nans = if any_nan {
+                nan_prefix[hi + 1] - nan_prefix[lo]
+            } else {
+                0
+            };
+            let count = hi + 1 - lo - nans;
+            out.push(if count == 0 || (nans > 0 && !omitnan) {
+                f64::NAN
+            } else {
+                (prefix[hi + 1] - prefix[lo]) / count as f64
+            });
         }
     }
     Ok(match endpoints {
@@ -195,5 +249,40 @@ mod tests {
         let d = moving_within(&x, 1, 1, Endpoints::Discard, false, &u).unwrap();
         assert_eq!(d.len(), 8);
         assert!((d[0] - 6.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn nans_are_kept_or_left_out_as_matlabs_flag_says() {
+        // MATLAB's documented example, "Moving Average of Vector with NaN
+        // Elements": A = [4 8 NaN -1 -2 -3 NaN 3 4 5]; movmean(A, 3) and
+        // movmean(A, 3, 'omitnan'); movmedian gives the same here (each
+        // window's NaN-free values are one, two or three, and the
+        // three-value windows [-1 -2 -3] and [3 4 5] are symmetric).
+        let u = Budget::unlimited();
+        let nan = f64::NAN;
+        let a = [4.0, 8.0, nan, -1.0, -2.0, -3.0, nan, 3.0, 4.0, 5.0];
+        let include = [6.0, nan, nan, nan, -2.0, nan, nan, nan, 4.0, 4.5];
+        let omit = [6.0, 6.0, 3.5, -1.5, -2.0, -2.5, 0.0, 3.5, 4.0, 4.5];
+        for median in [false, true] {
+            let got = moving_nan_within(&a, 1, 1, Endpoints::Shrink, median, false, &u).unwrap();
+            for (g, w) in got.iter().zip(&include) {
+                assert!(
+                    g.is_nan() == w.is_nan() && (w.is_nan() || (g - w).abs() < 1e-12),
+                    "{median}: {got:?}"
+                );
+            }
+            let got = moving_nan_within(&a, 1, 1, Endpoints::Shrink, median, true, &u).unwrap();
+            for (g, w) in got.iter().zip(&omit) {
+                assert!((g - w).abs() < 1e-12, "{median}: {got:?}");
+            }
+            // "fill": NaN where the window is not whole.
+            let got = moving_nan_within(&a, 1, 1, Endpoints::Fill(nan), median, true, &u).unwrap();
+            assert!(got[0].is_nan() && got[9].is_nan() && (got[1] - 6.0).abs() < 1e-12);
+            // A window of NaNs only is NaN even when they are left out.
+            let got =
+                moving_nan_within(&[nan, nan, 1.0], 0, 0, Endpoints::Shrink, median, true, &u)
+                    .unwrap();
+            assert!(got[0].is_nan() && got[1].is_nan() && got[2] == 1.0);
+        }
     }
 }

@@ -2,97 +2,24 @@
 //! its registration beside it: designs (`iirfilter`, `firwin`, `freqz`),
 //! filters at a frame's own rate (`butter`, `cheby1`, `cheby2`, `ellip`,
 //! `bessel`, `iirnotch`, `iirpeak`), applying a design (`sosfilt`,
-//! `sosfiltfilt`, `filtfilt`, `lfilter`) and rate changes (`decimate`,
-//! `resample`, `resample_fft`). Thin bindings over `dsp::iir_design`,
+//! `sosfiltfilt`, `filtfilt`, `lfilter`); the rate changes (`decimate`,
+//! `resample`, `resample_fft`) are in `rates.rs`, the argument readers in
+//! `filter_args.rs`. Thin bindings over `dsp::iir_design`,
 //! `dsp::fir` and the `Workspace` methods of `src/frames/filtering.rs`.
 
 use super::args::{self, fail, RhaiResult};
 use super::command::{frame_err, Command, Group};
-use super::sigproc::{numbers, say_notices};
-use crate::dsp::decimate::{Background, DecimateType};
-use crate::dsp::filter::{Band, Section};
+use super::filter_args::{
+    band, band_type, boolean, corners, design_arg, design_map, iir_options, options, pad_options,
+    sos_arg, window_arg,
+};
+pub(super) use super::rates::{DECIMATE, RESAMPLE, RESAMPLE_FFT};
+use super::sigproc::numbers;
 use crate::dsp::filtfilt::PadType;
 use crate::dsp::fir::Window;
-use crate::dsp::freqz::Design;
-use crate::dsp::iir_design::{self, BandType, FilterKind, Zpk};
+use crate::dsp::iir_design::{self, FilterKind};
 use crate::frames::Edges;
 use rhai::{Array, Dynamic, Map};
-
-/// The options map of `command`: each key checked against `allowed`.
-fn options(command: &str, value: &Dynamic, allowed: &[&str]) -> RhaiResult<Map> {
-    if !value.is_map() {
-        return fail(format!(
-            "{command}: the options must be a map such as #{{{}: …}}, found {}",
-            allowed[0],
-            value.type_name()
-        ));
-    }
-    let map = value.clone().cast::<Map>();
-    for key in map.keys() {
-        if !allowed.contains(&key.as_str()) {
-            return fail(format!(
-                "{command}: no option named '{}'; the options are {}",
-                key.escape_debug(),
-                allowed.join(", ")
-            ));
-        }
-    }
-    Ok(map)
-}
-
-fn boolean(command: &str, what: &str, value: &Dynamic) -> RhaiResult<bool> {
-    value.as_bool().or_else(|_| {
-        fail(format!(
-            "{command}: {what} must be true or false, found {}",
-            value.type_name()
-        ))
-    })
-}
-
-/// The corners: one number, or a pair for band types.
-fn corners(command: &str, fc: &Dynamic) -> RhaiResult<Vec<f64>> {
-    if fc.is_array() {
-        numbers(command, "the band edges (Hz)", fc)
-    } else {
-        Ok(vec![args::number(
-            command,
-            "the corner frequency (Hz)",
-            fc,
-        )?])
-    }
-}
-
-fn band_type(command: &str, kind: &Dynamic) -> RhaiResult<BandType> {
-    let kind = args::text(command, "the filter type", kind)?;
-    BandType::parse(&kind).ok_or_else(|| {
-        args::fail::<()>(format!(
-            "{command}: the filter type must be \"low\", \"high\", \"band\" or \"stop\" (or \
-             lowpass, highpass, bandpass, bandstop), found \"{}\"",
-            kind.escape_debug()
-        ))
-        .unwrap_err()
-    })
-}
-
-/// The band of `butter`/`filtfilt` from the corner argument and type.
-fn band(command: &str, fc: &Dynamic, kind: &Dynamic) -> RhaiResult<Band> {
-    let t = band_type(command, kind)?;
-    let wn = corners(command, fc)?;
-    match (t, wn.as_slice()) {
-        (BandType::Low, [f]) => Ok(Band::Low(*f)),
-        (BandType::High, [f]) => Ok(Band::High(*f)),
-        (BandType::Pass, [f1, f2]) => Ok(Band::Pass(*f1, *f2)),
-        (BandType::Stop, [f1, f2]) => Ok(Band::Stop(*f1, *f2)),
-        (BandType::Low | BandType::High, _) => fail(format!(
-            "{command}: a low or high filter takes one corner frequency, found {} numbers",
-            wn.len()
-        )),
-        _ => fail(format!(
-            "{command}: a band or stop filter takes its two edges as [f1, f2], found {} numbers",
-            wn.len()
-        )),
-    }
-}
 
 macro_rules! butter_like {
     ($name:literal, $zero_phase:expr) => {
@@ -166,190 +93,6 @@ fn filtfilt_ba(
         .map_err(frame_err)
 }
 
-/// `padtype` and `padlen` of a zero-phase filter's options.
-fn pad_options(command: &str, m: &Map) -> RhaiResult<(PadType, Option<usize>)> {
-    let pad = match m.get("padtype") {
-        None => PadType::Odd,
-        Some(v) if v.is_unit() => PadType::None,
-        Some(v) => {
-            let t = args::text(command, "the padtype", v)?;
-            PadType::parse(&t).ok_or_else(|| {
-                args::fail::<()>(format!(
-                    "{command}: the padtype must be \"odd\", \"even\", \"constant\" or \"none\", \
-                     found \"{}\"",
-                    t.escape_debug()
-                ))
-                .unwrap_err()
-            })?
-        }
-    };
-    let padlen = match m.get("padlen") {
-        None => None,
-        Some(v) => {
-            let n = args::integer(command, "padlen", v)?;
-            Some(
-                usize::try_from(n)
-                    .or_else(|_| fail(format!("{command}: padlen is {n}: it must be 0 or more")))?,
-            )
-        }
-    };
-    Ok((pad, padlen))
-}
-
-/// Second-order sections from `[[b0, b1, b2, a0, a1, a2], …]` or a design
-/// map holding `sos`.
-fn sos_arg(command: &str, value: &Dynamic) -> RhaiResult<Vec<Section>> {
-    let value = if value.is_map() {
-        let m = value.clone().cast::<Map>();
-        match m.get("sos") {
-            Some(v) => v.clone(),
-            None => {
-                return fail(format!(
-                    "{command}: the design map holds no sos; make it with iirfilter(…, \
-                     #{{output: \"sos\"}})"
-                ))
-            }
-        }
-    } else {
-        value.clone()
-    };
-    if !value.is_array() {
-        return fail(format!(
-            "{command}: sos must be an array of sections [b0, b1, b2, a0, a1, a2], found {}",
-            value.type_name()
-        ));
-    }
-    let rows: Array = value.into_array().expect("checked");
-    let mut out = Vec::with_capacity(rows.len());
-    for (i, r) in rows.iter().enumerate() {
-        let v = numbers(command, &format!("section {i}"), r)?;
-        let row: [f64; 6] = v.as_slice().try_into().or_else(|_| {
-            fail(format!(
-                "{command}: section {i} holds {} numbers: each section is [b0, b1, b2, a0, a1, a2]",
-                v.len()
-            ))
-        })?;
-        out.push(row);
-    }
-    crate::dsp::filtfilt::validate_sos(&out).or_else(|e| fail(format!("{command}: {e}")))
-}
-
-fn sos_value(sos: &[Section]) -> Dynamic {
-    let rows: Array = sos
-        .iter()
-        .map(|s| {
-            let r: Array =
-                s.b.iter()
-                    .chain(&s.a)
-                    .map(|&v| Dynamic::from_float(v))
-                    .collect();
-            Dynamic::from_array(r)
-        })
-        .collect();
-    Dynamic::from_array(rows)
-}
-
-fn floats(v: &[f64]) -> Dynamic {
-    Dynamic::from_array(v.iter().map(|&x| Dynamic::from_float(x)).collect())
-}
-
-fn complexes(v: &[rustfft::num_complex::Complex<f64>]) -> Dynamic {
-    Dynamic::from_array(
-        v.iter()
-            .map(|c| {
-                Dynamic::from_array(vec![Dynamic::from_float(c.re), Dynamic::from_float(c.im)])
-            })
-            .collect(),
-    )
-}
-
-/// The filter family and output form of `iirfilter`'s options.
-fn iir_options(command: &str, opts: Option<&Dynamic>) -> RhaiResult<(FilterKind, String)> {
-    let mut ftype = "butter".to_string();
-    let (mut rp, mut rs) = (None, None);
-    let mut output = "sos".to_string();
-    if let Some(o) = opts {
-        let m = options(command, o, &["ftype", "rp", "rs", "output"])?;
-        if let Some(v) = m.get("ftype") {
-            ftype = args::text(command, "ftype", v)?.to_ascii_lowercase();
-        }
-        if let Some(v) = m.get("rp") {
-            rp = Some(args::number(command, "rp (dB)", v)?);
-        }
-        if let Some(v) = m.get("rs") {
-            rs = Some(args::number(command, "rs (dB)", v)?);
-        }
-        if let Some(v) = m.get("output") {
-            output = args::text(command, "output", v)?.to_ascii_lowercase();
-        }
-    }
-    let need = |v: Option<f64>, what: &str| {
-        v.ok_or_else(|| {
-            args::fail::<()>(format!(
-                "{command}: a {ftype} design needs {what} in the options"
-            ))
-            .unwrap_err()
-        })
-    };
-    let kind = match ftype.as_str() {
-        "butter" | "butterworth" => FilterKind::Butter,
-        "cheby1" | "chebyshev1" => FilterKind::Cheby1(need(rp, "rp (the pass-band ripple, dB)")?),
-        "cheby2" | "chebyshev2" => {
-            FilterKind::Cheby2(need(rs, "rs (the stop-band attenuation, dB)")?)
-        }
-        "ellip" | "elliptic" | "cauer" => FilterKind::Ellip(
-            need(rp, "rp (the pass-band ripple, dB)")?,
-            need(rs, "rs (the stop-band attenuation, dB)")?,
-        ),
-        "bessel" => FilterKind::Bessel,
-        other => {
-            return fail(format!(
-                "{command}: ftype must be \"butter\", \"cheby1\", \"cheby2\", \"ellip\" or \
-                 \"bessel\", found \"{}\"",
-                other.escape_debug()
-            ))
-        }
-    };
-    if !["sos", "ba", "zpk"].contains(&output.as_str()) {
-        return fail(format!(
-            "{command}: output must be \"sos\", \"ba\" or \"zpk\", found \"{}\"",
-            output.escape_debug()
-        ));
-    }
-    Ok((kind, output))
-}
-
-fn design_map(zpk: &Zpk, output: &str) -> RhaiResult<Map> {
-    const C: &str = "iirfilter";
-    let mut m = Map::new();
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    match output {
-        "sos" => {
-            let sos = iir_design::zpk2sos(zpk).or_else(|e| fail(format!("{C}: {e}")))?;
-            if !sos.iter().all(|s| finite(&s.b) && finite(&s.a)) {
-                return fail(format!("{C}: the sections overflowed"));
-            }
-            m.insert("sos".into(), sos_value(&sos));
-        }
-        "ba" => {
-            let (b, a) = iir_design::zpk2tf(zpk);
-            if !(finite(&b) && finite(&a)) {
-                return fail(format!(
-                    "{C}: the polynomial coefficients overflowed at this order: use output \"sos\""
-                ));
-            }
-            m.insert("b".into(), floats(&b));
-            m.insert("a".into(), floats(&a));
-        }
-        _ => {
-            m.insert("z".into(), complexes(&zpk.z));
-            m.insert("p".into(), complexes(&zpk.p));
-            m.insert("k".into(), Dynamic::from_float(zpk.k));
-        }
-    }
-    Ok(m)
-}
-
 fn iirfilter_call(
     order: &Dynamic,
     fc: &Dynamic,
@@ -414,8 +157,8 @@ pub(super) const IIRFILTER: Command = Command {
             power first: ill-conditioned at high orders), or \"zpk\" (zeros and poles as [re, \
             im] pairs, gain k). SciPy's steps: the analog prototype (buttap, cheb1ap, cheb2ap, \
             ellipap, besselap), lp2lp/lp2hp/lp2bp/lp2bs in zpk at the pre-warped corners, \
-            bilinear_zpk; the designs agree with SciPy's to 1e-10. Orders 1 to 100 (Bessel 1 to \
-            25). The map is what `sosfilt`, `sosfiltfilt` and `freqz` take: \
+            bilinear_zpk; the designs agree with SciPy's to 1e-10. Orders 1 to 100 (Bessel's \
+            polynomial is evaluated exactly above order 25). The map is what `sosfilt`, `sosfiltfilt` and `freqz` take: \
             `let f = iirfilter(6, [1.0, 5.0], \"band\", 100.0, #{ftype: \"ellip\", rp: 0.5, rs: \
             60.0}); sosfiltfilt(1, 2, f);`.",
     register: |engine, _shared| {
@@ -668,7 +411,7 @@ pub(super) const BESSEL: Command = Command {
         "Bessel filter (norm \"phase\") at S's own rate, forward (as SciPy's bessel + sosfilt)",
     rules: "As `cheby1`'s rules, with SciPy's default norm \"phase\" (the phase response is half \
             its high-frequency asymptote at the corner, the asymptotes a Butterworth's). Orders 1 \
-            to 25. Designed as SciPy's bessel with fs = 1 / xstep(S), applied forward from rest \
+            to 100. Designed as SciPy's bessel with fs = 1 / xstep(S), applied forward from rest \
             (sosfilt). Whole frames; D gets S's x axis.",
     register: |engine, shared| {
         let s = shared.clone();
@@ -737,27 +480,6 @@ pub(super) const IIRPEAK: Command = Command {
     },
 };
 
-fn window_arg(command: &str, v: &Dynamic) -> RhaiResult<Window> {
-    let (name, param) = if v.is_array() {
-        let arr: Array = v.clone().into_array().expect("checked");
-        match arr.as_slice() {
-            [n, p] => (
-                args::text(command, "the window's name", n)?,
-                Some(args::number(command, "the window's parameter", p)?),
-            ),
-            _ => {
-                return fail(format!(
-                    "{command}: a window with a parameter is [name, value], such as \
-                     [\"kaiser\", 8.6]"
-                ))
-            }
-        }
-    } else {
-        (args::text(command, "the window", v)?, None)
-    };
-    Window::parse(&name, param).or_else(|e| fail(format!("{command}: {e}")))
-}
-
 fn firwin_call(n: &Dynamic, cut: &Dynamic, fs: &Dynamic, o: Option<&Dynamic>) -> RhaiResult<Array> {
     const C: &str = "firwin";
     let n = args::integer(C, "numtaps", n)?;
@@ -822,33 +544,6 @@ pub(super) const FIRWIN: Command = Command {
     },
 };
 
-fn design_arg(command: &str, v: &Dynamic) -> RhaiResult<Design> {
-    if v.is_array() {
-        let arr: Array = v.clone().into_array().expect("checked");
-        if arr.first().is_some_and(|x| x.is_array()) {
-            return Ok(Design::Sos(sos_arg(command, v)?));
-        }
-        return Ok(Design::Ba(numbers(command, "the taps", v)?, vec![1.0]));
-    }
-    if v.is_map() {
-        let m = v.clone().cast::<Map>();
-        if m.contains_key("sos") {
-            return Ok(Design::Sos(sos_arg(command, v)?));
-        }
-        if let (Some(b), Some(a)) = (m.get("b"), m.get("a")) {
-            return Ok(Design::Ba(
-                numbers(command, "b", b)?,
-                numbers(command, "a", a)?,
-            ));
-        }
-    }
-    fail(format!(
-        "{command}: the filter must be a design map from iirfilter (#{{sos}} or #{{b, a}}), an \
-         array of sections, or FIR taps, found {}",
-        v.type_name()
-    ))
-}
-
 fn freqz_call(
     s: &super::Shared,
     f: &Dynamic,
@@ -901,186 +596,6 @@ pub(super) const FREQZ: Command = Command {
             "freqz",
             move |f: Dynamic, g: Dynamic, p: Dynamic, o: Dynamic| -> RhaiResult<()> {
                 freqz_call(&s, &f, &g, &p, Some(&o))
-            },
-        );
-    },
-};
-
-fn decimate_call(
-    s: &super::Shared,
-    a: &Dynamic,
-    d: &Dynamic,
-    q: &Dynamic,
-    o: Option<&Dynamic>,
-) -> RhaiResult<()> {
-    const C: &str = "decimate";
-    let a = args::frame(C, "the source frame", a)?;
-    let d = args::frame(C, "the destination frame", d)?;
-    let q = args::integer(C, "the factor q", q)?;
-    let mut ftype = DecimateType::Iir;
-    let mut n = None;
-    let mut zero_phase = true;
-    if let Some(o) = o {
-        let m = options(C, o, &["ftype", "n", "zero_phase"])?;
-        if let Some(v) = m.get("ftype") {
-            ftype = match args::text(C, "ftype", v)?.as_str() {
-                "iir" => DecimateType::Iir,
-                "fir" => DecimateType::Fir,
-                other => {
-                    return fail(format!(
-                        "{C}: ftype must be \"iir\" or \"fir\", found \"{}\"",
-                        other.escape_debug()
-                    ))
-                }
-            };
-        }
-        if let Some(v) = m.get("n") {
-            n = Some(args::integer(C, "n (the filter order)", v)?);
-        }
-        if let Some(v) = m.get("zero_phase") {
-            zero_phase = boolean(C, "zero_phase", v)?;
-        }
-    }
-    s.ws.borrow_mut()
-        .decimate_opts(a, d, q, n, ftype, zero_phase)
-        .map_err(frame_err)
-}
-
-pub(super) const DECIMATE: Command = Command {
-    name: "decimate",
-    signature: "decimate(S, D, q[, #{ftype, n, zero_phase}])",
-    group: Group::Signal,
-    summary: "every q-th point of S after an anti-alias filter, as scipy.signal.decimate (default IIR: Chebyshev I order 8, forward-backward)",
-    rules: "SciPy's defaults: `ftype: \"iir\"`, a Chebyshev type I of order `n` = 8, 0.05 dB \
-            ripple, corner 0.8/q of Nyquist, applied with `zero_phase: true` by sosfiltfilt \
-            (odd padding), then every q-th point from the first. `ftype: \"fir\"`: a Hamming \
-            FIR of `n` + 1 taps (n default 20·q), cut-off 1/q of Nyquist, applied centred \
-            (zero_phase, as resample_poly) or causally. ceil(n/q) points; D's step is \
-            q·xstep(S). (Before issue 23 the default was the FIR; give `#{ftype: \"fir\"}` for \
-            it.) Whole frames.",
-    register: |engine, shared| {
-        let s = shared.clone();
-        engine.register_fn(
-            "decimate",
-            move |a: Dynamic, d: Dynamic, q: Dynamic| -> RhaiResult<()> {
-                decimate_call(&s, &a, &d, &q, None)
-            },
-        );
-        let s = shared.clone();
-        engine.register_fn(
-            "decimate",
-            move |a: Dynamic, d: Dynamic, q: Dynamic, o: Dynamic| -> RhaiResult<()> {
-                decimate_call(&s, &a, &d, &q, Some(&o))
-            },
-        );
-    },
-};
-
-fn resample_call(
-    s: &super::Shared,
-    a: &Dynamic,
-    d: &Dynamic,
-    r: &Dynamic,
-    o: Option<&Dynamic>,
-) -> RhaiResult<Map> {
-    const C: &str = "resample";
-    let a = args::frame(C, "the source frame", a)?;
-    let d = args::frame(C, "the destination frame", d)?;
-    let r = args::number(C, "the rate (Hz)", r)?;
-    let mut window = None;
-    let mut bg = Background::Constant;
-    if let Some(o) = o {
-        let m = options(C, o, &["window", "padtype"])?;
-        if let Some(v) = m.get("window") {
-            window = Some(window_arg(C, v)?);
-        }
-        if let Some(v) = m.get("padtype") {
-            let t = args::text(C, "the padtype", v)?;
-            bg = Background::parse(&t).ok_or_else(|| {
-                args::fail::<()>(format!(
-                    "{C}: the padtype must be \"constant\", \"mean\", \"median\", \"minimum\" \
-                     or \"maximum\", found \"{}\"",
-                    t.escape_debug()
-                ))
-                .unwrap_err()
-            })?;
-        }
-    }
-    let info =
-        s.ws.borrow_mut()
-            .resample_opts(a, d, r, window, bg)
-            .map_err(frame_err);
-    say_notices(s);
-    let info = info?;
-    let mut m = Map::new();
-    m.insert("method".into(), info.method.into());
-    m.insert("up".into(), (info.up as i64).into());
-    m.insert("down".into(), (info.down as i64).into());
-    m.insert("rate_hz".into(), info.rate_hz.into());
-    m.insert("rate_error".into(), info.rate_error.into());
-    Ok(m)
-}
-
-pub(super) const RESAMPLE: Command = Command {
-    name: "resample",
-    signature:
-        "resample(S, D, rate_hz[, #{window, padtype}]) -> #{method, up, down, rate_hz, rate_error}",
-    group: Group::Signal,
-    summary:
-        "S at a new sample rate, anti-aliased (as SciPy's resample_poly), at any ratio of rates",
-    rules: "When the new rate over S's (1 / xstep) is a ratio up/down of integers up to 10000 \
-            within 1e-9 (100 Hz → 3 Hz is 3/100), polyphase as SciPy's resample_poly: Kaiser \
-            (β = 5) FIR of 20·max(up, down) + 1 taps, cut-off at the lower Nyquist. Any other \
-            ratio (a logger's clock a few ppm off) is done at the exact ratio by the same \
-            filter taken as a continuous windowed sinc (10 periods of the lower rate each side, \
-            DC gain 1), and stderr says so. Options as resample_poly's: `window` the FIR's \
-            window by get_window name (\"hamming\", \"hann\", \"blackman\", \"boxcar\", \
-            [\"kaiser\", β]; default [\"kaiser\", 5.0]; another window needs an exact ratio), \
-            `padtype` \"constant\" (zeros beyond the ends, default), or \"mean\", \"median\", \
-            \"minimum\", \"maximum\" (that value of S taken off before filtering and put back \
-            after, so the ends do not droop). ceil(n·rate/rate_S) points, the first at S's first \
-            x; at least 2 must remain. Returns what it did: `method` (\"polyphase\", \"sinc\" or \
-            \"copy\"), `up`, `down` (0 for sinc), `rate_hz` (D's rate, 1 / xstep(D)) and \
-            `rate_error` (its relative error, below 1e-9). The output and the filter are \
-            estimated against `--max-memory` before they are made, and the loop checks \
-            `--timeout`. Whole frames.",
-    register: |engine, shared| {
-        let s = shared.clone();
-        engine.register_fn(
-            "resample",
-            move |a: Dynamic, d: Dynamic, r: Dynamic| -> RhaiResult<Map> {
-                resample_call(&s, &a, &d, &r, None)
-            },
-        );
-        let s = shared.clone();
-        engine.register_fn(
-            "resample",
-            move |a: Dynamic, d: Dynamic, r: Dynamic, o: Dynamic| -> RhaiResult<Map> {
-                resample_call(&s, &a, &d, &r, Some(&o))
-            },
-        );
-    },
-};
-
-pub(super) const RESAMPLE_FFT: Command = Command {
-    name: "resample_fft",
-    signature: "resample_fft(S, D, num)",
-    group: Group::Signal,
-    summary: "S resampled to num points by the FFT method (as scipy.signal.resample(x, num))",
-    rules: "The spectrum is cut or zero-padded to num points (the unpaired Nyquist bin split or \
-            joined as SciPy does), so S is taken as one period of a periodic signal: the ends \
-            ring unless S wraps smoothly. D's step is xstep(S)·frlen(S)/num, its first point at \
-            S's. Both transforms are estimated against --max-memory first. Whole frames.",
-    register: |engine, shared| {
-        let s = shared.clone();
-        engine.register_fn(
-            "resample_fft",
-            move |a: Dynamic, d: Dynamic, n: Dynamic| -> RhaiResult<()> {
-                const C: &str = "resample_fft";
-                let a = args::frame(C, "the source frame", &a)?;
-                let d = args::frame(C, "the destination frame", &d)?;
-                let n = args::integer(C, "num", &n)?;
-                s.ws.borrow_mut().resample_fft(a, d, n).map_err(frame_err)
             },
         );
     },

@@ -414,10 +414,14 @@ pub(super) const CURVEFIT: Command = Command {
             Σ r²/(N − len(p)) unless absolute_sigma is true; it is left out when the Jacobian \
             is singular or N = len(p) (scipy gives inf there). `residual_rms` is √mean((S − \
             model)²); `nfev` the model-vector evaluations (one model call per point each), at \
-            most `maxfev` (default 200·(len(p) + 1), scipy's), else an error. `bounds` \
-            (scipy's trust-region-reflective method) is not implemented: only bounds that are \
-            all infinite are accepted (they bound nothing); finite bounds are refused. Model \
-            calls count against --timeout and --max-operations.",
+            most `maxfev` (default 200·(len(p) + 1), scipy's), else an error. `bounds: [lower, \
+            upper]`, each a number for every parameter or an array of one per parameter (±inf \
+            for none; p0 must lie inside): scipy switches to trust-region-reflective there; \
+            curvefit reaches the same constrained optimum by an active-set use of the same \
+            solver (a parameter that ends on a bound is held there and the others refitted, \
+            freed again if its gradient points inside), and `cov` is scipy's, from the \
+            Jacobian of every parameter at the solution. Model calls count against --timeout \
+            and --max-operations.",
     register: |engine, shared| {
         let s = shared.clone();
         let run = move |ctx: &NativeCallContext,
@@ -443,7 +447,7 @@ pub(super) const CURVEFIT: Command = Command {
                         }
                         options.maxfev = Some(n as usize);
                     }
-                    "bounds" => check_bounds(value)?,
+                    "bounds" => options.bounds = parse_bounds(value, p0.len())?,
                     other => {
                         return unknown_key(C, other, "sigma, absolute_sigma, bounds, maxfev, x")
                     }
@@ -562,17 +566,11 @@ pub(super) const CURVEFIT: Command = Command {
     },
 };
 
-/// `bounds`: scipy's (lower, upper) pair; only all-infinite bounds (no
-/// bound at all) are accepted, since trust-region-reflective is not here.
-fn check_bounds(value: &Dynamic) -> RhaiResult<()> {
+/// `bounds`: scipy's (lower, upper) pair, each a number for every
+/// parameter or one per parameter; `None` when they bound nothing (all
+/// infinite: scipy fits by Levenberg–Marquardt then too).
+fn parse_bounds(value: &Dynamic, n: usize) -> RhaiResult<Option<(Vec<f64>, Vec<f64>)>> {
     const C: &str = "curvefit";
-    let refuse = || {
-        fail(format!(
-            "{C}: bounds need scipy's trust-region-reflective method, which curvefit does not \
-             implement (it is Levenberg–Marquardt, scipy's method for unbounded fits): leave \
-             bounds out, or reparametrise the model (e.g. p[0]² for a positive parameter)"
-        ))
-    };
     let Some(pair) = value.clone().try_cast::<Array>() else {
         return fail(format!(
             "{C}: bounds must be [lower, upper], found {}",
@@ -585,11 +583,20 @@ fn check_bounds(value: &Dynamic) -> RhaiResult<()> {
             pair.len()
         ));
     }
+    let mut sides = Vec::with_capacity(2);
     for (side, v) in pair.iter().enumerate() {
+        let name = if side == 0 { "lower" } else { "upper" };
         let values: Vec<Dynamic> = match v.clone().try_cast::<Array>() {
-            Some(a) => a,
-            None => vec![v.clone()],
+            Some(a) if a.len() == n => a,
+            Some(a) => {
+                return fail(format!(
+                    "{C}: the {name} bounds hold {} values for {n} parameters",
+                    a.len()
+                ))
+            }
+            None => vec![v.clone(); n],
         };
+        let mut out = Vec::with_capacity(n);
         for v in values {
             let x = if let Ok(i) = v.as_int() {
                 i as f64
@@ -598,15 +605,16 @@ fn check_bounds(value: &Dynamic) -> RhaiResult<()> {
             } else {
                 return fail(format!("{C}: bounds hold {}, not numbers", v.type_name()));
             };
-            let unbounded = if side == 0 {
-                x == f64::NEG_INFINITY
-            } else {
-                x == f64::INFINITY
-            };
-            if !unbounded {
-                return refuse();
+            if x.is_nan() {
+                return fail(format!("{C}: a {name} bound is NaN"));
             }
+            out.push(x);
         }
+        sides.push(out);
     }
-    Ok(())
+    let hi = sides.pop().expect("two sides");
+    let lo = sides.pop().expect("two sides");
+    let unbounded =
+        lo.iter().all(|&v| v == f64::NEG_INFINITY) && hi.iter().all(|&v| v == f64::INFINITY);
+    Ok((!unbounded).then_some((lo, hi)))
 }

@@ -3,6 +3,8 @@
 //! binary under test.
 #![allow(dead_code)] // each binary uses some of them
 
+pub mod fixtures;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
