@@ -164,11 +164,28 @@ fn main() {
     let empty = out.join("empty.rhai");
     std::fs::write(&empty, "").unwrap();
     let dump_csv = out.join("process-dump.csv");
-    let run = |args: &[&std::ffi::OsStr]| {
-        time(20, || {
+    // Wall time moves with the machine's load; the child's own CPU time
+    // (user + system, from getrusage of the reaped children) much less.
+    let cpu_runs = |runs: usize, args: &[&std::ffi::OsStr]| {
+        let mut wall = Vec::new();
+        let mut cpu = Vec::new();
+        for i in 0..=runs {
+            let before = children_cpu_ms();
+            let t = std::time::Instant::now();
             let o = Command::new(&bin).args(args).output().expect("spawn");
+            let ms = t.elapsed().as_secs_f64() * 1e3;
             assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        })
+            if i > 0 {
+                wall.push(ms);
+                cpu.push(children_cpu_ms() - before);
+            }
+        }
+        (common::median(wall), common::median(cpu))
+    };
+    let run = |args: &[&std::ffi::OsStr]| {
+        let (wall, cpu) = cpu_runs(20, args);
+        println!("  {:?}: {wall:.2} ms wall, {cpu:.2} ms CPU", args.first());
+        wall
     };
     let (d, o) = (data.as_os_str(), out.as_os_str());
     let version = run(&["--version".as_ref()]);
@@ -203,4 +220,60 @@ fn main() {
     println!(
         "process: --version {version:.2} ms; empty script {empty_ms:.2} ms; watson.rhai {watson_ms:.2} ms; with --dump 1-40 {dump_ms:.2} ms"
     );
+
+    // 5. The twin against the analysis of its trial (issue 28): `magic
+    // simulate` of a 2048-point Watson trial, whole process, beside the
+    // watson.rhai run above.
+    let sim_out = root.join("simulated");
+    let (sim_wall, sim_cpu) = cpu_runs(
+        5,
+        &[
+            "simulate".as_ref(),
+            "--sensor".as_ref(),
+            "watson".as_ref(),
+            "--table".as_ref(),
+            "horiz".as_ref(),
+            "--arm-hz".as_ref(),
+            "0.1".as_ref(),
+            "--table-hz".as_ref(),
+            "0.05".as_ref(),
+            "--overwrite".as_ref(),
+            "--out".as_ref(),
+            sim_out.as_os_str(),
+        ],
+    );
+    let (_, watson_cpu) = cpu_runs(
+        20,
+        &[
+            "run".as_ref(),
+            watson.as_os_str(),
+            "--data".as_ref(),
+            d,
+            "--out".as_ref(),
+            o,
+        ],
+    );
+    println!(
+        "process: simulate 2048 points {sim_wall:.1} ms wall, {sim_cpu:.1} ms CPU: {:.1}x the watson.rhai run's CPU ({watson_cpu:.2} ms; goal <= 4x)",
+        sim_cpu / watson_cpu
+    );
+}
+
+/// CPU time (user + system, ms) of every child reaped so far.
+#[cfg(not(unix))]
+fn children_cpu_ms() -> f64 {
+    f64::NAN
+}
+
+/// CPU time (user + system, ms) of every child reaped so far.
+#[cfg(unix)]
+fn children_cpu_ms() -> f64 {
+    // SAFETY: getrusage writes the struct it is given and nothing else.
+    let usage = unsafe {
+        let mut usage: libc::rusage = std::mem::zeroed();
+        libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage);
+        usage
+    };
+    let ms = |t: libc::timeval| t.tv_sec as f64 * 1e3 + t.tv_usec as f64 / 1e3;
+    ms(usage.ru_utime) + ms(usage.ru_stime)
 }

@@ -74,7 +74,47 @@ pub fn num(v: f64) -> String {
 
 /// The median (the upper one for an even count); `values` must not be empty.
 pub(crate) fn median(values: &[f64]) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(|a, b| a.total_cmp(b));
-    sorted[sorted.len() / 2]
+    // The element a full sort would put at n/2, found in O(n): under
+    // `total_cmp` equal values have equal bits, so it is the same value
+    // (armfit takes three medians of 2048 points a trial; the sorts were 5 %
+    // of a batch trial's instructions).
+    let mut scratch = values.to_vec();
+    let middle = scratch.len() / 2;
+    *scratch
+        .select_nth_unstable_by(middle, |a, b| a.total_cmp(b))
+        .1
+}
+
+#[cfg(test)]
+mod median_tests {
+    use super::median;
+
+    #[test]
+    fn median_is_the_sorted_middle_bit_for_bit() {
+        // Odd and even counts, repeated values, both zeros: the element a
+        // full sort puts at n/2 (the upper median).
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        for n in [1usize, 2, 3, 4, 7, 64, 2047, 2048] {
+            let values: Vec<f64> = (0..n)
+                .map(|i| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    match i % 5 {
+                        0 => 0.0,
+                        1 => -0.0,
+                        _ => (x % 1000) as f64 / 8.0 - 60.0,
+                    }
+                })
+                .collect();
+            let mut sorted = values.clone();
+            sorted.sort_by(|a, b| a.total_cmp(b));
+            assert_eq!(
+                median(&values).to_bits(),
+                sorted[n / 2].to_bits(),
+                "n = {n}"
+            );
+        }
+        assert_eq!(median(&[3.0, 1.0, 2.0, 10.0]), 3.0);
+    }
 }

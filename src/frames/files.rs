@@ -192,45 +192,47 @@ impl Workspace {
             }
         }
         let budget = self.budget;
-        let mut timed_out = None;
-        let result = sink(&mut |w: &mut dyn std::io::Write| {
-            // Rows are formatted into one byte buffer, handed to the writer
-            // in pieces of about 64 kB (no String per field, no `fmt`).
-            const FLUSH_AT: usize = 1 << 16;
-            let mut buf: Vec<u8> = Vec::with_capacity(FLUSH_AT + 64 * (columns.len() + 2));
-            buf.extend_from_slice(b"point,");
-            io::csv::push_field(&mut buf, &x_name);
-            for &f in frames {
-                buf.extend_from_slice(b",f");
-                io::csv::push_usize(&mut buf, f as usize);
+        let timed_out = std::sync::Mutex::new(None);
+        // Blocks of rows of about 64 kB of text, formatted on two threads
+        // when the table is large (io::csv::write_blocks: the same bytes).
+        let row_bytes = 20 * (columns.len() + 2);
+        let block_rows = (io::csv::DUMP_BLOCK_BYTES / row_bytes).max(1);
+        let blocks = rows.div_ceil(block_rows);
+        let parallel = rows * (columns.len() + 1) >= io::csv::PARALLEL_MIN_VALUES;
+        let format_block = |b: usize, buf: &mut Vec<u8>| -> std::io::Result<()> {
+            if let Err(e) = budget.check_time() {
+                *timed_out.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                return Err(std::io::Error::other("timed out"));
             }
-            buf.push(b'\n');
-            for i in 0..rows {
-                if i % 4096 == 4095 {
-                    if let Err(e) = budget.check_time() {
-                        timed_out = Some(e);
-                        return Err(std::io::Error::other("timed out"));
-                    }
-                }
+            for i in b * block_rows..((b + 1) * block_rows).min(rows) {
                 let p = first_point + i;
-                io::csv::push_usize(&mut buf, p);
+                io::csv::push_usize(buf, p);
                 buf.push(b',');
-                io::csv::push_f64(&mut buf, x_axis.x(p));
+                io::csv::push_f64(buf, x_axis.x(p));
                 for c in &columns {
                     // `+ 0.0` turns −0 (from multc by 0) into 0: "-0" in a
                     // CSV reads back equal but looks like a sign error.
                     buf.push(b',');
-                    io::csv::push_f64(&mut buf, c[i] + 0.0);
+                    io::csv::push_f64(buf, c[i] + 0.0);
                 }
                 buf.push(b'\n');
-                if buf.len() >= FLUSH_AT {
-                    w.write_all(&buf)?;
-                    buf.clear();
-                }
             }
-            w.write_all(&buf)?;
+            Ok(())
+        };
+        let result = sink(&mut |w: &mut dyn std::io::Write| {
+            let mut header: Vec<u8> = Vec::with_capacity(16 * (columns.len() + 2));
+            header.extend_from_slice(b"point,");
+            io::csv::push_field(&mut header, &x_name);
+            for &f in frames {
+                header.extend_from_slice(b",f");
+                io::csv::push_usize(&mut header, f as usize);
+            }
+            header.push(b'\n');
+            w.write_all(&header)?;
+            io::csv::write_blocks(w, blocks, parallel, &format_block)?;
             w.flush()
         });
+        let timed_out = timed_out.into_inner().unwrap_or_else(|p| p.into_inner());
         match timed_out {
             Some(source) => Err(FrameError::Budget { command, source }),
             None => result,

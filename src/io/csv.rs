@@ -646,6 +646,92 @@ pub fn push_usize(out: &mut Vec<u8>, mut n: usize) {
     out.extend_from_slice(&digits[i..]);
 }
 
+/// Rows of a dump per block handed between the two formatting threads:
+/// about 64 kB of text for the 40-frame dump of a trial (19 bytes a value).
+pub const DUMP_BLOCK_BYTES: usize = 1 << 16;
+
+/// Below this many values a dump is formatted on the calling thread alone:
+/// a thread's start (tens of microseconds) would cost more than it saves.
+pub const PARALLEL_MIN_VALUES: usize = 16_384;
+
+/// Writes `blocks` blocks of text to `w` in order, block `b` made by
+/// `format(b, buffer)` into an empty buffer. With `parallel`, a second
+/// thread formats the odd blocks while this one formats the even ones and
+/// writes both in turn: the bytes are the same as one thread's (each block
+/// is formatted alone and the blocks are written in order), the shortest
+/// round-trip conversion of 86 000 values (the watson dump) takes half the
+/// wall time when a second core is free, and at most three blocks are held
+/// at once whatever the table's size. The first error (a failed write, or
+/// `format`'s, e.g. the budget's time limit) stops both threads.
+pub fn write_blocks(
+    w: &mut dyn std::io::Write,
+    blocks: usize,
+    parallel: bool,
+    format: &(dyn Fn(usize, &mut Vec<u8>) -> std::io::Result<()> + Sync),
+) -> std::io::Result<()> {
+    let mut mine = Vec::with_capacity(DUMP_BLOCK_BYTES + 4096);
+    if !parallel || blocks < 2 {
+        for b in 0..blocks {
+            mine.clear();
+            format(b, &mut mine)?;
+            w.write_all(&mine)?;
+        }
+        return Ok(());
+    }
+    std::thread::scope(|scope| {
+        // One finished odd block may wait while the next is formatted.
+        let (to_writer, from_helper) = std::sync::mpsc::sync_channel(1);
+        // Written buffers go back to the helper, so no block allocates anew.
+        let (recycle, recycled) = std::sync::mpsc::channel::<Vec<u8>>();
+        let helper = scope.spawn(move || {
+            for b in (1..blocks).step_by(2) {
+                let mut buf = recycled
+                    .try_recv()
+                    .unwrap_or_else(|_| Vec::with_capacity(DUMP_BLOCK_BYTES + 4096));
+                buf.clear();
+                let made = format(b, &mut buf).map(|()| buf);
+                let failed = made.is_err();
+                // The writer gone (it failed first) or this block failed: stop.
+                if to_writer.send(made).is_err() || failed {
+                    return;
+                }
+            }
+        });
+        let mut result = Ok(());
+        for b in (0..blocks).step_by(2) {
+            mine.clear();
+            if let Err(e) = format(b, &mut mine).and_then(|()| w.write_all(&mine)) {
+                result = Err(e);
+                break;
+            }
+            if b + 1 == blocks {
+                break;
+            }
+            match from_helper.recv() {
+                Ok(Ok(buf)) => {
+                    if let Err(e) = w.write_all(&buf) {
+                        result = Err(e);
+                        break;
+                    }
+                    let _ = recycle.send(buf);
+                }
+                Ok(Err(e)) => {
+                    result = Err(e);
+                    break;
+                }
+                // The helper ended without its block: it panicked (joined below).
+                Err(_) => break,
+            }
+        }
+        // Unblocks a helper waiting to hand over a block nobody will write.
+        drop(from_helper);
+        if let Err(panic) = helper.join() {
+            std::panic::resume_unwind(panic);
+        }
+        result
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -827,5 +913,76 @@ mod tests {
             push_usize(&mut out, n);
             assert_eq!(String::from_utf8(out).unwrap(), n.to_string());
         }
+    }
+
+    /// Block `b` of a table: rows of values that differ in every block.
+    fn block_text(b: usize, buf: &mut Vec<u8>) -> std::io::Result<()> {
+        for row in 0..37 {
+            push_usize(buf, b * 37 + row);
+            for c in 0..5 {
+                buf.push(b',');
+                push_f64(buf, (b * 37 + row) as f64 / (c as f64 + 3.0));
+            }
+            buf.push(b'\n');
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn two_threads_write_the_same_bytes_as_one() {
+        for blocks in [0, 1, 2, 3, 10, 11] {
+            let mut one = Vec::new();
+            write_blocks(&mut one, blocks, false, &block_text).unwrap();
+            let mut two = Vec::new();
+            write_blocks(&mut two, blocks, true, &block_text).unwrap();
+            assert_eq!(one, two, "{blocks} blocks");
+            // Every row once, in order.
+            let firsts: Vec<usize> = String::from_utf8(two)
+                .unwrap()
+                .lines()
+                .map(|l| l.split(',').next().unwrap().parse().unwrap())
+                .collect();
+            assert_eq!(firsts, (0..blocks * 37).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn a_failed_block_on_either_thread_stops_the_write() {
+        for bad in [4, 5] {
+            let fail = |b: usize, buf: &mut Vec<u8>| {
+                if b == bad {
+                    return Err(std::io::Error::other(format!("block {b} failed")));
+                }
+                block_text(b, buf)
+            };
+            let mut out = Vec::new();
+            let e = write_blocks(&mut out, 40, true, &fail).unwrap_err();
+            assert_eq!(e.to_string(), format!("block {bad} failed"));
+            // Nothing after the failed block was written.
+            let mut before = Vec::new();
+            write_blocks(&mut before, bad, false, &block_text).unwrap();
+            assert_eq!(out, before);
+        }
+    }
+
+    /// A writer that refuses its third write.
+    struct FailingWriter(usize);
+    impl std::io::Write for FailingWriter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0 += 1;
+            if self.0 == 3 {
+                return Err(std::io::Error::other("disk full"));
+            }
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_failed_write_stops_the_helper_too() {
+        let e = write_blocks(&mut FailingWriter(0), 1000, true, &block_text).unwrap_err();
+        assert_eq!(e.to_string(), "disk full");
     }
 }
