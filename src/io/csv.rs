@@ -654,14 +654,21 @@ pub const DUMP_BLOCK_BYTES: usize = 1 << 16;
 /// a thread's start (tens of microseconds) would cost more than it saves.
 pub const PARALLEL_MIN_VALUES: usize = 16_384;
 
+/// Blocks either thread may hold formatted ahead of the writer: the memory
+/// of a dump of any size stays a few hundred kB.
+const AHEAD: usize = 8;
+
 /// Writes `blocks` blocks of text to `w` in order, block `b` made by
 /// `format(b, buffer)` into an empty buffer. With `parallel`, a second
-/// thread formats the odd blocks while this one formats the even ones and
-/// writes both in turn: the bytes are the same as one thread's (each block
-/// is formatted alone and the blocks are written in order), the shortest
-/// round-trip conversion of 86 000 values (the watson dump) takes half the
-/// wall time when a second core is free, and at most three blocks are held
-/// at once whatever the table's size. The first error (a failed write, or
+/// thread takes blocks from the same counter as this one, which writes every
+/// block in order, formatting the next unclaimed one itself whenever the
+/// one it must write next is not ready: the bytes are the same as one
+/// thread's (each block is formatted alone, the blocks are written in
+/// order), the shortest round-trip conversion of 86 000 values (the watson
+/// dump) is shared between two cores when a second one is free, and when it
+/// is not (a busy machine) this thread does nearly all the work instead of
+/// waiting for a helper that is not running. Neither thread holds more than
+/// [`AHEAD`] blocks beyond the writer. The first error (a failed write, or
 /// `format`'s, e.g. the budget's time limit) stops both threads.
 pub fn write_blocks(
     w: &mut dyn std::io::Write,
@@ -669,8 +676,11 @@ pub fn write_blocks(
     parallel: bool,
     format: &(dyn Fn(usize, &mut Vec<u8>) -> std::io::Result<()> + Sync),
 ) -> std::io::Result<()> {
-    let mut mine = Vec::with_capacity(DUMP_BLOCK_BYTES + 4096);
+    use std::collections::BTreeMap;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::Relaxed};
+    let new_buffer = || Vec::with_capacity(DUMP_BLOCK_BYTES + 4096);
     if !parallel || blocks < 2 {
+        let mut mine = new_buffer();
         for b in 0..blocks {
             mine.clear();
             format(b, &mut mine)?;
@@ -678,52 +688,86 @@ pub fn write_blocks(
         }
         return Ok(());
     }
+    let next = AtomicUsize::new(0);
+    let written = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
     std::thread::scope(|scope| {
-        // One finished odd block may wait while the next is formatted.
-        let (to_writer, from_helper) = std::sync::mpsc::sync_channel(1);
-        // Written buffers go back to the helper, so no block allocates anew.
-        let (recycle, recycled) = std::sync::mpsc::channel::<Vec<u8>>();
-        let helper = scope.spawn(move || {
-            for b in (1..blocks).step_by(2) {
-                let mut buf = recycled
-                    .try_recv()
-                    .unwrap_or_else(|_| Vec::with_capacity(DUMP_BLOCK_BYTES + 4096));
-                buf.clear();
-                let made = format(b, &mut buf).map(|()| buf);
-                let failed = made.is_err();
-                // The writer gone (it failed first) or this block failed: stop.
-                if to_writer.send(made).is_err() || failed {
-                    return;
-                }
+        let (to_writer, from_helper) = std::sync::mpsc::channel();
+        let (next, written, stop) = (&next, &written, &stop);
+        let helper = scope.spawn(move || loop {
+            // Too far ahead of the writer (this thread ran while it did
+            // not): leave the rest to the writer rather than hold more.
+            if stop.load(Relaxed) || next.load(Relaxed) >= written.load(Relaxed) + AHEAD {
+                return;
+            }
+            let b = next.fetch_add(1, Relaxed);
+            if b >= blocks {
+                return;
+            }
+            let mut buf = new_buffer();
+            let made = format(b, &mut buf).map(|()| buf);
+            let failed = made.is_err();
+            if to_writer.send((b, made)).is_err() || failed {
+                return;
             }
         });
+        let mut ready: BTreeMap<usize, Vec<u8>> = BTreeMap::new();
         let mut result = Ok(());
-        for b in (0..blocks).step_by(2) {
-            mine.clear();
-            if let Err(e) = format(b, &mut mine).and_then(|()| w.write_all(&mine)) {
-                result = Err(e);
-                break;
-            }
-            if b + 1 == blocks {
-                break;
-            }
-            match from_helper.recv() {
-                Ok(Ok(buf)) => {
-                    if let Err(e) = w.write_all(&buf) {
-                        result = Err(e);
-                        break;
-                    }
-                    let _ = recycle.send(buf);
+        let mut helper_done = false;
+        let take = |made: std::io::Result<Vec<u8>>, b: usize, ready: &mut BTreeMap<_, _>| {
+            made.map(|buf| {
+                ready.insert(b, buf);
+            })
+        };
+        let mut to_write = 0;
+        'write: while to_write < blocks {
+            while let Ok((b, made)) = from_helper.try_recv() {
+                if let Err(e) = take(made, b, &mut ready) {
+                    result = Err(e);
+                    break 'write;
                 }
-                Ok(Err(e)) => {
+            }
+            if let Some(buf) = ready.remove(&to_write) {
+                if let Err(e) = w.write_all(&buf) {
                     result = Err(e);
                     break;
                 }
-                // The helper ended without its block: it panicked (joined below).
-                Err(_) => break,
+                to_write += 1;
+                written.store(to_write, Relaxed);
+                continue;
+            }
+            // The next block is not ready: format an unclaimed one here,
+            // unless this thread is already far enough ahead; else the
+            // helper holds it, and this thread waits for it.
+            if ready.len() < AHEAD {
+                let b = next.fetch_add(1, Relaxed);
+                if b < blocks {
+                    let mut buf = new_buffer();
+                    if let Err(e) = take(format(b, &mut buf).map(|()| buf), b, &mut ready) {
+                        result = Err(e);
+                        break;
+                    }
+                    continue;
+                }
+            }
+            if helper_done {
+                // Unreachable: a block neither thread made. Said, not hung.
+                result = Err(std::io::Error::other("a dump block was lost"));
+                break;
+            }
+            match from_helper.recv() {
+                Ok((b, made)) => {
+                    if let Err(e) = take(made, b, &mut ready) {
+                        result = Err(e);
+                        break;
+                    }
+                }
+                // The helper ended: every block it claimed was sent, or it
+                // panicked (joined below).
+                Err(_) => helper_done = true,
             }
         }
-        // Unblocks a helper waiting to hand over a block nobody will write.
+        stop.store(true, Relaxed);
         drop(from_helper);
         if let Err(panic) = helper.join() {
             std::panic::resume_unwind(panic);
@@ -958,10 +1002,11 @@ mod tests {
             let mut out = Vec::new();
             let e = write_blocks(&mut out, 40, true, &fail).unwrap_err();
             assert_eq!(e.to_string(), format!("block {bad} failed"));
-            // Nothing after the failed block was written.
+            // Only whole blocks before the failed one were written, in order
+            // (a failure seen early may stop the writer before all of them).
             let mut before = Vec::new();
             write_blocks(&mut before, bad, false, &block_text).unwrap();
-            assert_eq!(out, before);
+            assert!(before.starts_with(&out) && (out.is_empty() || out.ends_with(b"\n")), "{bad}");
         }
     }
 
