@@ -646,6 +646,136 @@ pub fn push_usize(out: &mut Vec<u8>, mut n: usize) {
     out.extend_from_slice(&digits[i..]);
 }
 
+/// Rows of a dump per block handed between the two formatting threads:
+/// about 64 kB of text for the 40-frame dump of a trial (19 bytes a value).
+pub const DUMP_BLOCK_BYTES: usize = 1 << 16;
+
+/// Below this many values a dump is formatted on the calling thread alone:
+/// a thread's start (tens of microseconds) would cost more than it saves.
+pub const PARALLEL_MIN_VALUES: usize = 16_384;
+
+/// Blocks either thread may hold formatted ahead of the writer: the memory
+/// of a dump of any size stays a few hundred kB.
+const AHEAD: usize = 8;
+
+/// Writes `blocks` blocks of text to `w` in order, block `b` made by
+/// `format(b, buffer)` into an empty buffer. With `parallel`, a second
+/// thread takes blocks from the same counter as this one, which writes every
+/// block in order, formatting the next unclaimed one itself whenever the
+/// one it must write next is not ready: the bytes are the same as one
+/// thread's (each block is formatted alone, the blocks are written in
+/// order), the shortest round-trip conversion of 86 000 values (the watson
+/// dump) is shared between two cores when a second one is free, and when it
+/// is not (a busy machine) this thread does nearly all the work instead of
+/// waiting for a helper that is not running. Neither thread holds more than
+/// [`AHEAD`] blocks beyond the writer. The first error (a failed write, or
+/// `format`'s, e.g. the budget's time limit) stops both threads.
+pub fn write_blocks(
+    w: &mut dyn std::io::Write,
+    blocks: usize,
+    parallel: bool,
+    format: &(dyn Fn(usize, &mut Vec<u8>) -> std::io::Result<()> + Sync),
+) -> std::io::Result<()> {
+    use std::collections::BTreeMap;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::Relaxed};
+    let new_buffer = || Vec::with_capacity(DUMP_BLOCK_BYTES + 4096);
+    if !parallel || blocks < 2 {
+        let mut mine = new_buffer();
+        for b in 0..blocks {
+            mine.clear();
+            format(b, &mut mine)?;
+            w.write_all(&mine)?;
+        }
+        return Ok(());
+    }
+    let next = AtomicUsize::new(0);
+    let written = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let (to_writer, from_helper) = std::sync::mpsc::channel();
+        let (next, written, stop) = (&next, &written, &stop);
+        let helper = scope.spawn(move || loop {
+            // Too far ahead of the writer (this thread ran while it did
+            // not): leave the rest to the writer rather than hold more.
+            if stop.load(Relaxed) || next.load(Relaxed) >= written.load(Relaxed) + AHEAD {
+                return;
+            }
+            let b = next.fetch_add(1, Relaxed);
+            if b >= blocks {
+                return;
+            }
+            let mut buf = new_buffer();
+            let made = format(b, &mut buf).map(|()| buf);
+            let failed = made.is_err();
+            if to_writer.send((b, made)).is_err() || failed {
+                return;
+            }
+        });
+        let mut ready: BTreeMap<usize, Vec<u8>> = BTreeMap::new();
+        let mut result = Ok(());
+        let mut helper_done = false;
+        let take = |made: std::io::Result<Vec<u8>>, b: usize, ready: &mut BTreeMap<_, _>| {
+            made.map(|buf| {
+                ready.insert(b, buf);
+            })
+        };
+        let mut to_write = 0;
+        'write: while to_write < blocks {
+            while let Ok((b, made)) = from_helper.try_recv() {
+                if let Err(e) = take(made, b, &mut ready) {
+                    result = Err(e);
+                    break 'write;
+                }
+            }
+            if let Some(buf) = ready.remove(&to_write) {
+                if let Err(e) = w.write_all(&buf) {
+                    result = Err(e);
+                    break;
+                }
+                to_write += 1;
+                written.store(to_write, Relaxed);
+                continue;
+            }
+            // The next block is not ready: format an unclaimed one here,
+            // unless this thread is already far enough ahead; else the
+            // helper holds it, and this thread waits for it.
+            if ready.len() < AHEAD {
+                let b = next.fetch_add(1, Relaxed);
+                if b < blocks {
+                    let mut buf = new_buffer();
+                    if let Err(e) = take(format(b, &mut buf).map(|()| buf), b, &mut ready) {
+                        result = Err(e);
+                        break;
+                    }
+                    continue;
+                }
+            }
+            if helper_done {
+                // Unreachable: a block neither thread made. Said, not hung.
+                result = Err(std::io::Error::other("a dump block was lost"));
+                break;
+            }
+            match from_helper.recv() {
+                Ok((b, made)) => {
+                    if let Err(e) = take(made, b, &mut ready) {
+                        result = Err(e);
+                        break;
+                    }
+                }
+                // The helper ended: every block it claimed was sent, or it
+                // panicked (joined below).
+                Err(_) => helper_done = true,
+            }
+        }
+        stop.store(true, Relaxed);
+        drop(from_helper);
+        if let Err(panic) = helper.join() {
+            std::panic::resume_unwind(panic);
+        }
+        result
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -827,5 +957,77 @@ mod tests {
             push_usize(&mut out, n);
             assert_eq!(String::from_utf8(out).unwrap(), n.to_string());
         }
+    }
+
+    /// Block `b` of a table: rows of values that differ in every block.
+    fn block_text(b: usize, buf: &mut Vec<u8>) -> std::io::Result<()> {
+        for row in 0..37 {
+            push_usize(buf, b * 37 + row);
+            for c in 0..5 {
+                buf.push(b',');
+                push_f64(buf, (b * 37 + row) as f64 / (c as f64 + 3.0));
+            }
+            buf.push(b'\n');
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn two_threads_write_the_same_bytes_as_one() {
+        for blocks in [0, 1, 2, 3, 10, 11] {
+            let mut one = Vec::new();
+            write_blocks(&mut one, blocks, false, &block_text).unwrap();
+            let mut two = Vec::new();
+            write_blocks(&mut two, blocks, true, &block_text).unwrap();
+            assert_eq!(one, two, "{blocks} blocks");
+            // Every row once, in order.
+            let firsts: Vec<usize> = String::from_utf8(two)
+                .unwrap()
+                .lines()
+                .map(|l| l.split(',').next().unwrap().parse().unwrap())
+                .collect();
+            assert_eq!(firsts, (0..blocks * 37).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn a_failed_block_on_either_thread_stops_the_write() {
+        for bad in [4, 5] {
+            let fail = |b: usize, buf: &mut Vec<u8>| {
+                if b == bad {
+                    return Err(std::io::Error::other(format!("block {b} failed")));
+                }
+                block_text(b, buf)
+            };
+            let mut out = Vec::new();
+            let e = write_blocks(&mut out, 40, true, &fail).unwrap_err();
+            assert_eq!(e.to_string(), format!("block {bad} failed"));
+            // Only whole blocks before the failed one were written, in order
+            // (a failure seen early may stop the writer before all of them).
+            let mut before = Vec::new();
+            write_blocks(&mut before, bad, false, &block_text).unwrap();
+            assert!(before.starts_with(&out) && (out.is_empty() || out.ends_with(b"\n")), "{bad}");
+        }
+    }
+
+    /// A writer that refuses its third write.
+    struct FailingWriter(usize);
+    impl std::io::Write for FailingWriter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0 += 1;
+            if self.0 == 3 {
+                return Err(std::io::Error::other("disk full"));
+            }
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_failed_write_stops_the_helper_too() {
+        let e = write_blocks(&mut FailingWriter(0), 1000, true, &block_text).unwrap_err();
+        assert_eq!(e.to_string(), "disk full");
     }
 }
