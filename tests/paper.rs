@@ -14,10 +14,13 @@ fn paper_writes_every_figure_and_both_reports() {
     let report = magic::paper::generate_with_progress(
         &PaperOptions {
             out_dir: dir.clone(),
-            threads: 0,
+            threads: 2,
             svg: true,
             residuals: false,
             scale: 1.0,
+            // Two seeds: the spread table and its counts, at a modest cost
+            // (`magic paper`'s default of ten is run by the CLI).
+            seeds: 2,
         },
         &|p| heard.lock().unwrap().push(p),
     )
@@ -104,7 +107,13 @@ fn paper_writes_every_figure_and_both_reports() {
         "watson_rejection",
         "watson_scale_h",
         "watson_scale_v",
-        "inclinometer_deviation",
+        "inclinometer_deviation_012",
+        "inclinometer_deviation_030",
+        "inclinometer_pointwise_012",
+        "inclinometer_pointwise_030",
+        "schaevitz_deviation_like_humphrey",
+        "gyro_roll_qualitative",
+        "gyro_pitch_offset_1deg",
         "schaevitz_eq12_13",
         "schaevitz_memo_table",
         "schaevitz_observed_gains",
@@ -128,8 +137,14 @@ fn paper_writes_every_figure_and_both_reports() {
     assert_eq!(
         claims,
         [
-            "inclinometer_deviation",
+            "inclinometer_deviation_012",
+            "inclinometer_pointwise_012",
+            "inclinometer_deviation_030",
+            "inclinometer_pointwise_030",
+            "schaevitz_deviation_like_humphrey",
             "schaevitz_observed_gains",
+            "gyro_roll_qualitative",
+            "gyro_pitch_offset_1deg",
             "gi_equals_a"
         ]
     );
@@ -151,25 +166,78 @@ fn paper_writes_every_figure_and_both_reports() {
     // |reading| − max |true pitch|. Independently: atan(R ω0²/g) with
     // R = 0.7523 m, ω0 = 2π·0.16 rad/s is 4.4°, and the row must land within
     // ±0.5° of it on both Humphrey trials.
-    let incl = report
-        .checks
-        .iter()
-        .find(|c| c.id == "inclinometer_deviation")
-        .unwrap();
+    // Independently: atan(R ω0²/g) with R = 0.7523 m, ω0 = 2π·0.16 rad/s is
+    // 4.4°, and the excess must land within ±0.5° of it on both trials.
     let w = 2.0 * std::f64::consts::PI * 0.16;
     let expect = (0.7523 * w * w / 9.8062f64).atan().to_degrees();
-    for part in incl.ours.split("; humino") {
-        let v: f64 = part
-            .split(": ")
-            .nth(1)
-            .and_then(|s| s.split('°').next())
-            .and_then(|s| s.parse().ok())
-            .unwrap_or_else(|| panic!("a number in {part}"));
+    for id in ["inclinometer_deviation_012", "inclinometer_deviation_030"] {
+        let c = report.checks.iter().find(|c| c.id == id).unwrap();
+        // The row's number is the one its text leads with.
+        let lead: f64 = c.ours.split('°').next().unwrap().parse().unwrap();
         assert!(
-            (v - expect).abs() < 0.5,
-            "{v}° beyond the bound against {expect:.2}°"
+            (lead - c.value).abs() < 0.006,
+            "{id}: {} vs {}",
+            c.ours,
+            c.value
+        );
+        assert!(
+            (c.value - expect).abs() < 0.5,
+            "{id}: {}° beyond the bound against {expect:.2}°",
+            c.value
         );
     }
+    // The pointwise measure is the excess plus the pendulum's lag on the
+    // pitch (Eq. 13's delay times the pitch rate): larger on both trials,
+    // by at least half the lag at 0.30 Hz (3.2 Hz, damping 0.3: 30 ms ×
+    // 37.7 °/s = 1.1°).
+    let v = |id: &str| report.checks.iter().find(|c| c.id == id).unwrap().value;
+    assert!(v("inclinometer_pointwise_012") > v("inclinometer_deviation_012"));
+    assert!(v("inclinometer_pointwise_030") > v("inclinometer_deviation_030") + 0.55);
+    // The observations the twin contradicts are rows, said so, with their
+    // cause, and they FAIL (the twin's platform error is constant per trial,
+    // it draws no zero error, its Schaevitz follows the calculated gains).
+    for id in [
+        "gyro_roll_qualitative",
+        "gyro_pitch_offset_1deg",
+        "schaevitz_deviation_like_humphrey",
+    ] {
+        let c = report.checks.iter().find(|c| c.id == id).unwrap();
+        assert!(!c.pass, "{id}: {} {}", c.ours, c.note);
+        assert!(
+            c.note.starts_with("CONTRADICTED by the twin. Cause:"),
+            "{id}"
+        );
+    }
+    // The twin's roll follows the calculation closely: correlation > 0.9.
+    assert!(v("gyro_roll_qualitative") > 0.9);
+    // Its Schaevitz stays inside the dashed bounds: no excess at all.
+    assert!(v("schaevitz_deviation_like_humphrey") < 0.0);
+    // Every row over seeds 1-2: same rows in the same order, each with a
+    // value per seed, its count of passes, and its line in the report.
+    assert_eq!(report.spread.len(), report.checks.len());
+    for (s, c) in report.spread.iter().zip(&report.checks) {
+        assert_eq!(s.id, c.id);
+        assert_eq!(s.seeds, 2);
+        assert_eq!(s.values.len(), 2);
+        assert!(
+            s.values.iter().all(|v| v.is_finite()),
+            "{}: {:?}",
+            s.id,
+            s.values
+        );
+        assert!(s.passes <= 2);
+        let (lo, med, hi) = s.min_median_max();
+        assert!(lo <= med && med <= hi);
+        assert!(
+            md.lines().any(|l| l.contains(&format!("| {} |", s.id))
+                && l.contains(&format!("| {}/2 |", s.passes))),
+            "report.md lacks the spread row of {}",
+            s.id
+        );
+    }
+    assert!(md.contains("## Every row over seeds 1-2"));
+    assert!(md.contains("## What the twin was built with"));
+    assert!(md.contains("ORACLE"));
     for c in &report.checks {
         let verdict = if c.pass { "PASS" } else { "FAIL" };
         // The verdict must sit in this check's own row (found by its value).
@@ -398,6 +466,7 @@ fn report_html_renders_in_a_headless_browser() {
     let dir = common::scratch_path("paper", "browser");
     let report = generate(&PaperOptions {
         out_dir: dir.clone(),
+        seeds: 0,
         threads: 0,
         svg: false,
         residuals: false,

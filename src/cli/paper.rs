@@ -30,6 +30,12 @@ pub struct PaperArgs {
     /// figures are laid out at 96 dpi), 96 to 768.
     #[arg(long, value_name = "DPI")]
     dpi: Option<f64>,
+    /// Also run every memo-claim check over seeds 1..=N (every trial again
+    /// under each seed) and report each row's min / median / max and how
+    /// many seeds pass; 0 skips it.
+    #[arg(long, value_name = "N", default_value_t = crate::paper::DEFAULT_SEEDS,
+          value_parser = clap::value_parser!(u64).range(0..=crate::paper::MAX_SEEDS))]
+    seeds: u64,
 }
 
 pub fn paper(args: PaperArgs) -> CliResult {
@@ -51,6 +57,7 @@ pub fn paper(args: PaperArgs) -> CliResult {
         svg: args.svg,
         residuals: args.residuals,
         scale: args.dpi.map_or(args.scale, |dpi| dpi / base),
+        seeds: args.seeds,
     };
     let report = if args.quiet {
         crate::paper::generate(&options)?

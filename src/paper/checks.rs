@@ -49,6 +49,10 @@ pub struct CheckRow {
     pub memo: String,
     pub ours: String,
     pub pass: bool,
+    /// The row's headline number (what `ours` leads with), in `unit`: the
+    /// value `paper --seeds N` gives min / median / max of.
+    pub value: f64,
+    pub unit: &'static str,
     /// How ours was measured, and the likely reason for a FAIL.
     pub note: String,
 }
@@ -68,6 +72,23 @@ fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+/// Pearson correlation of two equal-length series (0 if either is flat).
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len()).max(1) as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma).powi(2);
+        sbb += (y - mb).powi(2);
+    }
+    if saa == 0.0 || sbb == 0.0 {
+        0.0
+    } else {
+        sab / (saa * sbb).sqrt()
+    }
 }
 
 /// Slope of y on x (with an intercept).
@@ -122,10 +143,16 @@ pub const WATSON_SCALE_RANGE: (f64, f64) = (3.175, 3.185);
 pub const INCLINOMETER_RANGE_DEG: (f64, f64) = (4.0, 5.0);
 /// The memo prints gains and delays to two decimals: ±0.01.
 pub const SCHAEVITZ_TOLERANCE: f64 = 0.01;
-/// g·I ≈ A "to first order": at φ = 20° the second-order terms are
-/// 1 − sin φ/φ = 2 % of gφ and 1 − cos φ = 6 % of the smaller ÿ, and the
-/// memo found the LSMP-2's 2.50 V/g "slightly too small": 5 % of rms A.
-pub const GI_A_LIMIT: f64 = 0.05;
+/// g·I ≈ A: beyond the second-order terms and the calibration (computed
+/// per trial), what noise, quantisation and the 131 Hz dynamics may add:
+/// the channel's noise is 0.01 m/s² on an rms A near 2.4 m/s² (0.4 %), so
+/// one per cent.
+pub const GI_A_NOISE_MARGIN: f64 = 0.01;
+/// Fig. 12: "do not agree even qualitatively" read as a correlation of
+/// measured with calculated roll below one half.
+pub const ROLL_QUALITATIVE_CORRELATION: f64 = 0.5;
+/// Fig. 15: "a constant value of about 1°": 0.5-1.5°.
+pub const PITCH_OFFSET_RANGE_DEG: (f64, f64) = (0.5, 1.5);
 
 fn pass_word(pass: bool) -> &'static str {
     if pass {
@@ -170,6 +197,8 @@ pub fn memo_checks(
             measured.len()
         ),
         pass: ok,
+        value: dmax,
+        unit: "s",
         note: "Sine fits at the table frequency to frame 2 (φ through the 1 Hz filter, 3 Hz sampling, quantisation) and to the true φ of truth.csv at the same instants.".into(),
     });
 
@@ -202,6 +231,8 @@ pub fn memo_checks(
             memo: memo_text,
             ours: format!("{ours:.3}°"),
             pass,
+            value: ours,
+            unit: "°",
             note: format!("Recovered by the least-squares fit in θ ({source})."),
         });
     }
@@ -224,6 +255,8 @@ pub fn memo_checks(
         memo: format!("within about 0.2°; limit used max |51 − 28| < {GYRO_PITCH_LIMIT_DEG}°"),
         ours: format!("max {worst:.3}°, rms {spread:.3}°"),
         pass: worst < GYRO_PITCH_LIMIT_DEG,
+        value: worst,
+        unit: "°",
         note: format!(
             "gyro_h over the whole record; the difference is the platform's vertical-reference error (this trial: {platform:.3}° in pitch), the channel's 0.02° noise and 0.014° quantisation."
         ),
@@ -249,6 +282,8 @@ pub fn memo_checks(
         ),
         ours: format!("φ/{divisor:.0} (slope {k:.3e} m/s² per °)"),
         pass: (PHI_585_RANGE.0..=PHI_585_RANGE.1).contains(&divisor),
+        value: divisor,
+        unit: "°/(m/s²)",
         note: "gyro_v: regression slope of measured lateral less calculated (54 − 35) on the table pitch (frame 2).".into(),
     });
 
@@ -256,6 +291,8 @@ pub fn memo_checks(
     let wh = get(trials, "watson_h")?;
     let (r51, r9) = (wh.require(51)?, wh.require(9)?);
     let s = slope(r9, r51).map_err(|e| format!("watson_h: {e}"))?;
+    let yaw = watson_yaw_fit(wh)?;
+    let yaw_rate = (wh.omega0_rad_s * yaw.yaw.amp.to_radians()).to_degrees();
     let agreement = rms(r51.iter().zip(r9).map(|(m, e)| m / s - e)) / rms(r9.iter().copied());
     rows.push(CheckRow {
         id: "watson_rate_agrees",
@@ -267,7 +304,9 @@ pub fn memo_checks(
         ),
         ours: format!("{:.2} %", 100.0 * agreement),
         pass: agreement < WATSON_AGREEMENT_LIMIT,
-        note: "watson_h: rms of 51/s − 9 over rms of 9, s the regression slope of 51 on 9; the residual is mostly the incidental yaw rate α̇ (0.36 °/s), which frame 9 leaves out.".into(),
+        value: 100.0 * agreement,
+        unit: "%",
+        note: format!("watson_h: rms of 51/s − 9 over rms of 9, s the regression slope of 51 on 9; the residual is mostly the incidental yaw rate α̇ (amplitude ω0 × the recovered yaw amplitude: {yaw_rate:.2} °/s), which frame 9 leaves out."),
     });
     let theta = wh.require(1)?;
     let at_arm = fit_theta_sinusoid(theta, r51).map_err(|e| format!("watson_h: {e}"))?;
@@ -275,7 +314,6 @@ pub fn memo_checks(
     let at_table = fit_sine(r51, SAMPLE_HZ, start, wh.def.table_hz)
         .map_err(|e| format!("watson_h: sine fit: {e}"))?;
     let power_ratio = (at_arm.amp / at_table.amplitude).powi(2);
-    let yaw = watson_yaw_fit(wh)?;
     rows.push(CheckRow {
         id: "watson_rejection",
         kind: CheckKind::TwinConsistency,
@@ -283,11 +321,13 @@ pub fn memo_checks(
         memo: "< 1/1000: the rate spectrum ×1000 below 0.132 Hz shows only a modest peak at the arm frequency; limit used: power at the arm frequency / power at the table drive < 1e-3".into(),
         ours: format!("{power_ratio:.2e}"),
         pass: power_ratio < 1e-3,
+        value: power_ratio,
+        unit: "",
         note: format!(
             "watson_h: amplitude of 51 at the arm frequency (fit in θ, {:.3} °/s) over its amplitude at the table drive ({:.2} °/s), squared. Even this upper bound includes the incidental yaw rate α̇ ≈ ω·0.47° ({:.3} °/s recovered), which is real motion, not acceleration leakage.",
             at_arm.amp,
             at_table.amplitude,
-            wh.omega0_rad_s * yaw.yaw.amp
+            yaw_rate
         ),
     });
     for (id, key) in [
@@ -319,7 +359,12 @@ pub fn memo_checks(
             ));
         }
         if !pass && t.def.table == TableKind::Vert {
-            note.push_str(" The memo fitted 3.18 on the yawing table (Fig. 19). The likely reason for the miss: here arm and table both run at 0.12 Hz, so whatever the sensor feels at the arm frequency (the incidental pitch rate γ̇, about 0.09 °/s) cannot be told from the table's rate; fitting it alongside moves the scale to the other side of 3.18, so the two are not separable on this trial.");
+            let gamma = incidental
+                .iter()
+                .find(|r| r.angle == "pitch γ" && r.part == Part::Amp)
+                .map_or(f64::NAN, |r| r.recovered_deg);
+            let gamma_rate = (t.omega0_rad_s * gamma.to_radians()).to_degrees();
+            note.push_str(&format!(" The memo fitted 3.18 on the yawing table (Fig. 19). The likely reason for the miss: here arm and table both run at the stated 0.12 Hz ({:.4} and {:.4} Hz as run), so whatever the sensor feels at the arm frequency (the incidental pitch rate γ̇, ω0 × the recovered γ amplitude: {gamma_rate:.3} °/s) is hard to tell from the table's rate; fitting it alongside moves the scale to the other side of 3.18, so the two are not separable on this trial.", t.def.arm_hz, t.def.table_hz));
         }
         rows.push(CheckRow {
             id,
@@ -329,58 +374,102 @@ pub fn memo_checks(
                 "3.18 °/s/V; range used {:.3}-{:.3} (three figures)",
                 WATSON_SCALE_RANGE.0, WATSON_SCALE_RANGE.1
             ),
-            ours: format!("{scale:.4} °/s/V"),
+            ours: format!(
+                "{scale:.4} °/s/V (twin built with {:.2})",
+                crate::memo::sensors::WATSON_TRUE_DEG_S_PER_V
+            ),
             pass,
+            value: scale,
+            unit: "°/s/V",
             note,
         });
     }
 
-    // Inclinometers (Figs. 22, 23): I − φ up to ≈ 4.4°.
+    // Inclinometers (Figs. 22, 23): I − φ up to ≈ 4.4°, one row per trial
+    // and per measure: beyond the dashed bound (max |I| − max |φ + γ|, as
+    // the memo reads its figures) and pointwise (max |I − (φ + γ)|).
     let (ilo, ihi) = INCLINOMETER_RANGE_DEG;
     let humphrey = crate::dsp::oscillator::Oscillator::from_ratio(
         crate::memo::sensors::HUMPHREY_INCLINOMETER_HZ,
         crate::memo::sensors::HUMPHREY_INCLINOMETER_DAMPING_RATIO,
     );
-    let mut parts = Vec::new();
-    let mut all_in = true;
-    let mut lag_notes = Vec::new();
     let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for key in ["humino_012", "humino_030"] {
+    let mut humphrey_excess = Vec::new();
+    for (key, fig) in [("humino_012", 22), ("humino_030", 23)] {
         let t = get(trials, key)?;
-        // As the memo reads Figs. 22 and 23: how far the reading goes beyond
-        // the dashed bound of the true pitch, max |I| − max |φ + γ|.
         let bound = peak(t.require(6)?);
         let measured = peak(t.require(51)?) - bound;
         let expected = peak(t.require(40)?) - bound;
         let pointwise = max_abs_diff(t.require(51)?, t.require(6)?);
-        let inside = (ilo..=ihi).contains(&measured);
-        all_in &= inside;
-        parts.push(format!(
-            "{key}: {measured:.2}° beyond the ±{bound:.2}° bound (Eq. 14's expected reading, 40: {expected:.2}°; pointwise max |51 − 6|: {pointwise:.2}°)"
-        ));
-        if !inside {
-            // The pendulum's lag on the table's own pitching: φ̇ τ at most.
-            let f = t.def.table_hz;
-            let lag = 2.0 * PI * f * t.def.amplitude_deg * humphrey.delay_s(f);
-            lag_notes.push(format!(
-                "{key} is outside: the pendulum's delay ({:.0} ms for 3.2 Hz and damping 0.3, Eq. 13) on the {:.0}°, {f:.2} Hz pitch moves the reading by up to {lag:.2}°",
-                1e3 * humphrey.delay_s(f),
-                t.def.amplitude_deg
-            ));
-        }
+        humphrey_excess.push(measured);
+        let accel_deg = (crate::memo::ARM_RADIUS_M * t.omega0_rad_s.powi(2) / G)
+            .atan()
+            .to_degrees();
+        let f = t.def.table_hz;
+        let tau = humphrey.delay_s(f);
+        let lag_deg = 2.0 * PI * f * t.def.amplitude_deg * tau;
+        let suffix = if key == "humino_012" { "012" } else { "030" };
+        rows.push(CheckRow {
+            id: if suffix == "012" { "inclinometer_deviation_012" } else { "inclinometer_deviation_030" },
+            kind: CheckKind::MemoClaim,
+            claim: format!("Humphrey inclinometer reads beyond the true pitch by up to ≈ 4.4° (Fig. {fig}, beyond the bound)"),
+            memo: format!("about 4.5° observed, 4.4° computed; range used {ilo:.1}-{ihi:.1}°"),
+            ours: format!("{measured:.2}° beyond the ±{bound:.2}° bound (Eq. 14's expected reading, 40: {expected:.2}°)"),
+            pass: (ilo..=ihi).contains(&measured),
+            value: measured,
+            unit: "°",
+            note: format!("{key} (arm {:.4} Hz, table {f:.4} Hz as run): the largest |reading| (51) less the largest |true pitch| (6) over the record. atan(R ω0²/g) with armfit's ω0 = {:.3} rad/s is {accel_deg:.2}°; the arm-frequency term reaches it only where the table's pitch peaks too, so the measure depends on how the two frequencies drift past each other (the motors' speeds are placed within their stated figure, never exactly 4:3).", t.def.arm_hz, t.omega0_rad_s),
+        });
+        rows.push(CheckRow {
+            id: if suffix == "012" { "inclinometer_pointwise_012" } else { "inclinometer_pointwise_030" },
+            kind: CheckKind::MemoClaim,
+            claim: format!("Humphrey inclinometer deviates from the true pitch by up to ≈ 4.4° (Fig. {fig}, pointwise)"),
+            memo: format!("up to about 4.4°; range used {ilo:.1}-{ihi:.1}°"),
+            ours: format!("max |51 − 6| {pointwise:.2}°; predicted {:.2}° (the acceleration term {accel_deg:.2}° plus the pendulum's lag on the pitch, {:.0} ms × {:.1} °/s = {lag_deg:.2}°)", accel_deg + lag_deg, 1e3 * tau, 2.0 * PI * f * t.def.amplitude_deg),
+            pass: (ilo..=ihi).contains(&pointwise),
+            value: pointwise,
+            unit: "°",
+            note: format!("{key}: the pointwise deviation adds to the acceleration term the reading's lag behind the true pitch, Eq. 13's delay for 3.2 Hz and damping 0.3 ({:.0} ms at {f:.2} Hz) times the pitch rate, here {lag_deg:.2}° at most; the two peak at different times, so the sum is an upper bound. The memo's 4.4° is the acceleration term alone: read pointwise, a reading with any lag exceeds it without anything being wrong with the sensor.", 1e3 * tau),
+        });
     }
-    let mut note = "Humphrey trials (arm 0.16 Hz, ω0 ≈ 1.0 rad/s, R ω0² = 0.76 m/s², atan(0.76/9.81) = 4.4°): the largest |reading| (51) less the largest |true pitch| (6) over the record, as the memo reads its figures against the dashed bounds. The pointwise deviation is larger because the acceleration term and the pitch peak at different times.".to_string();
-    for n in lag_notes {
-        note.push_str(&format!(" {n}."));
+
+    // Figs. 24-26: "the deviations from true pitch due to acceleration of
+    // the sensor are essentially identical" to the Humphrey's.
+    let osc = super::figures::schaevitz_oscillator();
+    let mut sch_excess = Vec::new();
+    let mut predicted = Vec::new();
+    for key in ["schinc_011", "schinc_021", "schinc_031"] {
+        let t = get(trials, key)?;
+        let bound = peak(t.require(6)?);
+        sch_excess.push(peak(t.require(51)?) - bound);
+        let accel_deg = (crate::memo::ARM_RADIUS_M * t.omega0_rad_s.powi(2) / G)
+            .atan()
+            .to_degrees();
+        let arm_hz = t.omega0_rad_s / (2.0 * PI);
+        // The two terms at their own gains, at best in phase.
+        predicted.push(osc.gain(t.def.table_hz) * bound + osc.gain(arm_hz) * accel_deg - bound);
     }
+    let best = sch_excess.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let humphrey_min = humphrey_excess
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let list2 = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:+.2}°"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
     rows.push(CheckRow {
-        id: "inclinometer_deviation",
+        id: "schaevitz_deviation_like_humphrey",
         kind: CheckKind::MemoClaim,
-        claim: "Inclinometers read beyond the true pitch by up to ≈ 4.4° (Figs. 22, 23)".into(),
-        memo: format!("about 4.5° observed, 4.4° computed; range used {ilo:.1}-{ihi:.1}°"),
-        ours: parts.join("; "),
-        pass: all_in,
-        note,
+        claim: "Schaevitz inclinometer: deviations from true pitch essentially identical to the Humphrey's (Figs. 24-26)".into(),
+        memo: format!("as Figs. 22-23 (4.4°); range used {ilo:.1}-{ihi:.1}° beyond the bound on at least one trial"),
+        ours: format!("beyond the bound {} at 0.11 / 0.21 / 0.31 Hz (Humphrey, this run: {})", list2(&sch_excess), list2(&humphrey_excess)),
+        pass: (ilo..=ihi).contains(&best),
+        value: best,
+        unit: "°",
+        note: format!("CONTRADICTED by the twin. Cause: the twin's Schaevitz is the Eq. 12 oscillator fitted to the memo's calculated gains (0.5 Hz, decay {} 1/s), which passes the table's pitch at gain {} and the arm-frequency acceleration term at {:.3}, so even with both at their peaks in phase the reading stays at {} of the bound: it cannot leave the dashed lines. The memo's sensor read more (observed gains 0.94/0.87/0.79 against 0.93/0.79/0.66 calculated), as a less damped pendulum would; the Humphrey's least excess in this run is {humphrey_min:.2}°.", osc.decay_per_s, ["schinc_011", "schinc_021", "schinc_031"].iter().filter_map(|k| trials.get(k)).map(|t| format!("{:.3}", osc.gain(t.def.table_hz))).collect::<Vec<_>>().join(" / "), osc.gain(get(trials, "schinc_011")?.omega0_rad_s / (2.0 * PI)), list2(&predicted)),
     });
 
     // Schaevitz gain and delay (Figs. 24-26, Eqs. 12 and 13).
@@ -392,6 +481,20 @@ pub fn memo_checks(
             .join(" / ")
     };
     let tol = SCHAEVITZ_TOLERANCE;
+    let worst_of = |f: &dyn Fn(&super::figures::SchaevitzRow) -> f64| {
+        sch.iter().map(f).fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    let eq_worst = worst_of(&|r| {
+        (r.measured_gain - r.eq12_gain)
+            .abs()
+            .max((r.measured_delay_s - r.eq13_delay_s).abs())
+    });
+    let memo_worst = worst_of(&|r| {
+        (r.measured_gain - r.memo_gain)
+            .abs()
+            .max((r.measured_delay_s - r.memo_delay_s).abs())
+    });
+    let observed_worst = worst_of(&|r| r.measured_gain - r.memo_observed_gain);
     let eq_ok = sch.iter().all(|r| {
         (r.measured_gain - r.eq12_gain).abs() <= tol
             && (r.measured_delay_s - r.eq13_delay_s).abs() <= tol
@@ -411,6 +514,8 @@ pub fn memo_checks(
             list(&|r| r.measured_delay_s)
         ),
         pass: !sch.is_empty() && eq_ok,
+        value: eq_worst,
+        unit: "",
         note: "Sine fits of 51 and 40 at 0.11, 0.21, 0.31 Hz (the gain/delay table above).".into(),
     });
     let memo_ok = sch.iter().all(|r| {
@@ -432,6 +537,8 @@ pub fn memo_checks(
             list(&|r| r.measured_delay_s)
         ),
         pass: !sch.is_empty() && memo_ok,
+        value: memo_worst,
+        unit: "",
         note: {
             let misses: Vec<String> = sch
                 .iter()
@@ -450,8 +557,9 @@ pub fn memo_checks(
                 "Measured as in the row above.".into()
             } else {
                 format!(
-                    "{}. Our measurement follows Eqs. 12/13 for the simulated sensor (row above); the misses are between those equations and the memo's printed table. The memo's damping figures contradict each other (\"1/γ = 0.3 s\" against its table), and the twin's single decay rate, 3.6 1/s, cannot fit all six printed values to two decimals.",
-                    misses.join("; ")
+                    "{}. Our measurement follows Eqs. 12/13 for the simulated sensor (row above); the misses are between those equations and the memo's printed table. The memo's damping figures contradict each other (\"1/γ = 0.3 s\" against its table), and the twin's single decay rate, {} 1/s, cannot fit all six printed values to two decimals.",
+                    misses.join("; "),
+                    super::figures::schaevitz_oscillator().decay_per_s
                 )
             }
         },
@@ -471,6 +579,8 @@ pub fn memo_checks(
         ),
         ours: format!("gain {}", list(&|r| r.measured_gain)),
         pass: !sch.is_empty() && observed_ok,
+        value: observed_worst,
+        unit: "",
         note: format!(
             "Sine fits of 51 against 40 at 0.11, 0.21, 0.31 Hz. The twin's inclinometer is the oscillator fitted to the memo's calculated table (Eq. 12: {}), so it follows the calculation; the memo's real sensor gave more at 0.21 and 0.31 Hz (observed − calculated: {}), which the memo's single-decay model does not explain either.",
             list(&|r| r.eq12_gain),
@@ -481,38 +591,118 @@ pub fn memo_checks(
         ),
     });
 
-    // g·I ≈ A (Eqs. 14 and 16).
-    let mut worst = 0.0f64;
+    // Fig. 12: "The roll data do not always agree even qualitatively ...
+    // more apparent in trials with the table vertical".
+    let mut corr = Vec::new();
+    let mut resid = Vec::new();
+    for (key, calc) in [("gyro_h", 29), ("gyro_v", 47)] {
+        let t = get(trials, key)?;
+        let (m, c) = (t.require(52)?, t.require(calc)?);
+        corr.push(correlation(m, c));
+        let d: Vec<f64> = m.iter().zip(c).map(|(a, b)| a - b).collect();
+        let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
+        resid.push(rms(d.iter().map(|x| x - mean)));
+    }
+    let least = corr.iter().copied().fold(f64::INFINITY, f64::min);
+    let roll_err = |key: &str| {
+        get(trials, key)
+            .ok()
+            .and_then(|t| t.record.sensor.get("platform_roll_error_deg").copied())
+            .unwrap_or(f64::NAN)
+    };
+    rows.push(CheckRow {
+        id: "gyro_roll_qualitative",
+        kind: CheckKind::MemoClaim,
+        claim: "Gyro package roll does not always agree with the calculated roll, even qualitatively, more so on the pitching table (Figs. 12, 16)".into(),
+        memo: format!("disagreement; reproduced if the correlation of measured and calculated roll falls below {ROLL_QUALITATIVE_CORRELATION} on either table"),
+        ours: format!("correlation {:.3} (gyro_h, 52 with 29) and {:.3} (gyro_v, 52 with 47); residual about its mean {:.3}° and {:.3}°", corr[0], corr[1], resid[0], resid[1]),
+        pass: least < ROLL_QUALITATIVE_CORRELATION,
+        value: least,
+        unit: "",
+        note: format!("CONTRADICTED by the twin. Cause: the twin's gyro platform is tilted by an error drawn once per trial (roll {:+.3}° on gyro_h, {:+.3}° on gyro_v, trial.toml) and held, so measured − calculated roll is a constant plus the channel's noise; the memo's vertical reference evidently wandered within a run (a gyro's vertical is slaved to its pendulous erection sensors, which the arm's accelerations deflect), which the twin does not model.", roll_err("gyro_h"), roll_err("gyro_v")),
+    });
+
+    // Fig. 15: "the mean values disagree by a constant value of about 1°".
+    let t = get(trials, "gyro_v")?;
+    let d: Vec<f64> = t
+        .require(51)?
+        .iter()
+        .zip(t.require(6)?)
+        .map(|(a, b)| a - b)
+        .collect();
+    let offset = d.iter().sum::<f64>() / d.len().max(1) as f64;
+    let platform = t
+        .record
+        .sensor
+        .get("platform_pitch_error_deg")
+        .copied()
+        .unwrap_or(f64::NAN);
+    let (olo, ohi) = PITCH_OFFSET_RANGE_DEG;
+    rows.push(CheckRow {
+        id: "gyro_pitch_offset_1deg",
+        kind: CheckKind::MemoClaim,
+        claim: "Gyro package pitch on the pitching table: measured and calculated means differ by about 1° (Fig. 15)".into(),
+        memo: format!("about 1°; range used |mean(51 − 6)| within {olo:.1}-{ohi:.1}°"),
+        ours: format!("mean(51 − 6) = {offset:+.3}°"),
+        pass: (olo..=ohi).contains(&offset.abs()),
+        value: offset.abs(),
+        unit: "°",
+        note: format!("CONTRADICTED by the twin. Cause: the memo puts its 1° down to \"a small error in establishing the offset\" (a zero error of the pitch channel's calibration or the table encoder's), which the twin does not draw; its only offset here is the platform's pitch error, {platform:+.3}° on this trial (the gimbal reads case against platform, so the mean difference is minus it plus the incidental pitch's mean)."),
+    });
+
+    // g·I ≈ A (Eqs. 14 and 16). The tolerance is what the physics leaves
+    // between the two on the same motion: Eq. 15's exact strapdown
+    // fore-aft A (frame 36, accs) against g times Eq. 14's exact reading
+    // (frame 40), the second-order terms g(φ − sin φ), ÿ(1 − cos φ),
+    // z̈ sin φ and the atan's curvature; plus the LSMP-2's calibration
+    // error, which the memo observed ("slightly too small") and the twin
+    // was built with, plus GI_A_NOISE_MARGIN.
+    let cal = crate::memo::sensors::LSMP2_TRUE_V_PER_G
+        / crate::memo::sensors::LSMP2_NOMINAL_V_PER_G
+        - 1.0;
+    let mut parts = Vec::new();
     let mut slopes = Vec::new();
+    let mut all_ok = true;
+    let mut worst = 0.0f64;
     for key in ["schacc_v_032", "schacc_v_020"] {
         let t = get(trials, key)?;
         let a = t.require(51)?;
         let gi: Vec<f64> = t.require(40)?.iter().map(|i| G * i.to_radians()).collect();
+        let exact = t.require(36)?;
         let rel = rms(a.iter().zip(&gi).map(|(x, y)| x - y)) / rms(a.iter().copied());
+        let second = rms(exact.iter().zip(&gi).map(|(x, y)| x - y)) / rms(exact.iter().copied());
+        let limit = second + cal + GI_A_NOISE_MARGIN;
+        all_ok &= rel <= limit;
         worst = worst.max(rel);
         slopes.push(slope(&gi, a).map_err(|e| format!("{key}: {e}"))?);
+        parts.push(format!(
+            "{key}: {:.1} % (limit {:.1} % = second order {:.1} % + calibration {:.1} % + {:.1} %)",
+            100.0 * rel,
+            100.0 * limit,
+            100.0 * second,
+            100.0 * cal,
+            100.0 * GI_A_NOISE_MARGIN
+        ));
     }
+    let peak_zdd = ["schacc_v_032", "schacc_v_020"]
+        .iter()
+        .filter_map(|k| trials.get(k))
+        .map(|t| {
+            crate::memo::ARM_RADIUS_M
+                * t.omega0_rad_s.powi(2)
+                * t.def.amplitude_deg.to_radians().sin()
+        })
+        .fold(0.0f64, f64::max);
     rows.push(CheckRow {
         id: "gi_equals_a",
         kind: CheckKind::MemoClaim,
         claim: "A strapdown accelerometer and an inclinometer measure the same quantity, g·I ≈ A (Eqs. 14, 16)".into(),
-        memo: format!(
-            "equal to first order; limit used: rms(A − g·I) < {:.0} % of rms A",
-            100.0 * GI_A_LIMIT
-        ),
-        ours: format!(
-            "{:.1} % at most; slope of A on g·I {}",
-            100.0 * worst,
-            slopes.iter().map(|s| format!("{s:.3}")).collect::<Vec<_>>().join(", ")
-        ),
-        pass: worst < GI_A_LIMIT,
-        note: {
-            let mut note = "No trial carries both instruments, so the Schaevitz accelerometer's measured A (51, pitching-table trials schacc_v_032 and schacc_v_020) is set against g times the reading the pipeline expects of an inclinometer on the same motion (frame 40, Eq. 14).".to_string();
-            if worst >= GI_A_LIMIT {
-                note.push_str(" The 5 % limit was set from g(φ − sin φ) and ÿ(1 − cos φ) and the calibration, and missed the product z̈ sin φ of Eq. 15 (vertical acceleration R ω0² cos θ times sin 20°, up to 0.26 m/s² at 0.16 Hz): second order too, but the largest such term; A and g·I still agree to first order, as the slope shows.");
-            }
-            note
-        },
+        memo: "equal to first order; limit used: rms(A − g·I)/rms(A) within what the second-order terms leave on the same motion, plus the calibration".into(),
+        ours: format!("{}; slope of A on g·I {}", parts.join("; "), slopes.iter().map(|s| format!("{s:.3}")).collect::<Vec<_>>().join(", ")),
+        pass: all_ok,
+        value: 100.0 * worst,
+        unit: "%",
+        note: format!("No trial carries both instruments, so the Schaevitz accelerometer's measured A (51, pitching-table trials) is set against g times the reading Eq. 14 expects of an inclinometer on the same motion (frame 40). The second-order part is rms(36 − g·40)/rms(36) on the calculated motion: the largest term is z̈ sin φ (R ω0² sin {:.0}°, up to {peak_zdd:.2} m/s²); the calibration part is the LSMP-2's true sensitivity over its nominal (twin built with {:.2} against {:.2} V/g).", trials.get("schacc_v_020").map_or(20.0, |t| t.def.amplitude_deg), crate::memo::sensors::LSMP2_TRUE_V_PER_G, crate::memo::sensors::LSMP2_NOMINAL_V_PER_G),
     });
 
     Ok(rows)
@@ -521,4 +711,76 @@ pub fn memo_checks(
 /// `PASS` or `FAIL`.
 pub fn verdict(row: &CheckRow) -> &'static str {
     pass_word(row.pass)
+}
+
+/// One §6 row over seeds 1..=N: its value on each seed and how many pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeedSpread {
+    pub id: &'static str,
+    pub kind: CheckKind,
+    pub claim: String,
+    pub unit: &'static str,
+    /// The value on seeds 1, 2, … (NaN where a seed lacked the row).
+    pub values: Vec<f64>,
+    pub passes: usize,
+    pub seeds: usize,
+}
+
+impl SeedSpread {
+    /// (min, median, max) of the finite values (NaNs if none).
+    pub fn min_median_max(&self) -> (f64, f64, f64) {
+        let mut v: Vec<f64> = self
+            .values
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .collect();
+        if v.is_empty() {
+            return (f64::NAN, f64::NAN, f64::NAN);
+        }
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let median = if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        };
+        (v[0], median, v[n - 1])
+    }
+    /// "PASS" on every seed, "FAIL" on none, otherwise "SPLIT".
+    pub fn verdict(&self) -> &'static str {
+        if self.passes == self.seeds {
+            "PASS"
+        } else if self.passes == 0 {
+            "FAIL"
+        } else {
+            "SPLIT"
+        }
+    }
+}
+
+/// Gathers the rows of `fixed` (the figures' run, for the order and the
+/// wording) over the per-seed runs.
+pub fn spread_over_seeds(fixed: &[CheckRow], per_seed: &[Vec<CheckRow>]) -> Vec<SeedSpread> {
+    fixed
+        .iter()
+        .map(|row| {
+            let found: Vec<Option<&CheckRow>> = per_seed
+                .iter()
+                .map(|rows| rows.iter().find(|r| r.id == row.id))
+                .collect();
+            SeedSpread {
+                id: row.id,
+                kind: row.kind,
+                claim: row.claim.clone(),
+                unit: row.unit,
+                values: found
+                    .iter()
+                    .map(|r| r.map_or(f64::NAN, |r| r.value))
+                    .collect(),
+                passes: found.iter().filter(|r| r.is_some_and(|r| r.pass)).count(),
+                seeds: per_seed.len(),
+            }
+        })
+        .collect()
 }

@@ -596,7 +596,9 @@ fn inclinometer(number: u32, t: &TrialResult, name: &str, bar: Option<(f64, f64)
             format!("Eq. 13 delay {ours:.2} s (memo {memo:.2} s)"),
         ));
         extra.push_str(&format!(
-            " The bar is the delay Eqs. 12 and 13 predict for the simulated sensor (0.5 Hz, decay 3.6 1/s) at {:.2} Hz: {ours:.2} s (memo: {memo:.2} s).",
+            " The bar is the delay Eqs. 12 and 13 predict for the simulated sensor ({:.2} Hz, decay {} 1/s) at {:.3} Hz: {ours:.2} s (memo: {memo:.2} s).",
+            schaevitz_oscillator().natural_rad_s / (2.0 * std::f64::consts::PI),
+            schaevitz_oscillator().decay_per_s,
             t.def.table_hz
         ));
     }
@@ -946,8 +948,9 @@ fn figure_16(
         let (_, slope, rest) = line_fit(t.require(2)?, &residual);
         let (_, _, all) = line_fit(&vec![0.0; residual.len()], &residual);
         spec.figure.caption.push_str(&format!(
-            " Over the whole record measured − calculated has standard deviation {all:.3}°; regressed on the table pitch φ (frame 2) it follows {slope:.4}·φ, a {:.2} % pitch-to-roll coupling (the memo supposes 1 %, Fig. 17), and what is left has rms {rest:.3}°.",
-            slope.abs() * 100.0
+            " Over the whole record measured − calculated has standard deviation {all:.3}°; regressed on the table pitch φ (frame 2) it follows {slope:.4}·φ, a {:.2} % pitch-to-roll coupling (twin built with {:.0} %, the memo's supposition, Fig. 17), and what is left has rms {rest:.3}°.",
+            slope.abs() * 100.0,
+            crate::memo::sensors::GYRO_PITCH_TO_ROLL * 100.0
         ));
         spec
     })
@@ -1007,7 +1010,7 @@ fn figure_19_21(
                 t.summary
                     .iter()
                     .find(|(k, _)| k == "scale_deg_s_per_v")
-                    .map_or("no scale".to_string(), |(_, v)| format!("{v:.3} °/s/V"))
+                    .map_or("no scale".to_string(), |(_, v)| format!("{v:.3} °/s/V, twin built with {}", crate::memo::sensors::WATSON_TRUE_DEG_S_PER_V))
             ),
             "Rate (°/s)",
         );

@@ -33,7 +33,17 @@ pub struct PaperOptions {
     /// direction, the same picture (text, lines, marks and margins scaled),
     /// 96·K dpi recorded in the file.
     pub scale: f64,
+    /// Run every memo-claim check over seeds 1..=seeds as well (0: none).
+    pub seeds: u64,
 }
+
+/// `magic paper`'s default `--seeds`: ten seeds put every claim's verdict
+/// count within one seed of its long-run share on the rows that are not
+/// unanimous, at about ten times one trial set's cost.
+pub const DEFAULT_SEEDS: u64 = 10;
+/// The most `--seeds` takes: seeds run one after another (one seed's
+/// thirteen trials held at a time), about a second of work each in release.
+pub const MAX_SEEDS: u64 = 1000;
 
 impl Default for PaperOptions {
     fn default() -> Self {
@@ -43,6 +53,7 @@ impl Default for PaperOptions {
             svg: false,
             residuals: false,
             scale: 1.0,
+            seeds: DEFAULT_SEEDS,
         }
     }
 }
@@ -60,6 +71,26 @@ pub struct TrialDef {
     pub seed: u64,
     /// The example script run on it.
     pub script: &'static str,
+    /// The last stated digit of `arm_hz` and of `table_hz`, Hz (0.01 for
+    /// "0.16 Hz", 0.001/2π for "0.740 rad/s"): the motors ran somewhere
+    /// within half of it ([`TrialDef::realised`]).
+    pub stated_step_hz: (f64, f64),
+}
+
+impl TrialDef {
+    /// The trial as the rig ran it under `seed`: each motor's speed placed
+    /// within half the last stated digit by `rig::draws::stated_speed_errors`
+    /// (the memo set its DC motors by voltage and wrote the speed to two or
+    /// three figures, so its "0.16 and 0.12 Hz" were never exactly 4:3).
+    pub fn realised(&self, seed: u64) -> TrialDef {
+        let (ua, ut) = crate::rig::draws::stated_speed_errors(seed);
+        TrialDef {
+            arm_hz: self.arm_hz + 0.5 * ua * self.stated_step_hz.0,
+            table_hz: self.table_hz + 0.5 * ut * self.stated_step_hz.1,
+            seed,
+            ..*self
+        }
+    }
 }
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -72,6 +103,7 @@ fn def(
     table_hz: f64,
     amplitude_deg: f64,
     seed: u64,
+    stated_step_hz: (f64, f64),
 ) -> TrialDef {
     TrialDef {
         key,
@@ -82,11 +114,38 @@ fn def(
         amplitude_deg,
         seed,
         script: sensor.name(),
+        stated_step_hz,
     }
 }
 
-/// The trials behind the figures, with fixed seeds.
+/// The last digit of a speed stated in Hz to two figures, and in rad/s to
+/// three (gyro_h) or to two decimals (watson_h), as Hz.
+const HZ2: f64 = 0.01;
+const RAD3: f64 = 0.001 / TWO_PI;
+const RAD2: f64 = 0.01 / TWO_PI;
+
+/// The trials behind the figures, with fixed seeds, as run: each motor's
+/// speed placed within its stated figure by the trial's seed
+/// ([`TrialDef::realised`]).
 pub fn trials() -> Vec<TrialDef> {
+    stated_trials()
+        .into_iter()
+        .map(|d| d.realised(d.seed))
+        .collect()
+}
+
+/// The same trials, every one under `seed` (what `--seeds N` runs for
+/// seeds 1..=N).
+pub fn trials_for_seed(seed: u64) -> Vec<TrialDef> {
+    stated_trials()
+        .into_iter()
+        .map(|d| d.realised(seed))
+        .collect()
+}
+
+/// The trials as the memo states them: the speeds it prints, the figures'
+/// fixed seeds.
+pub fn stated_trials() -> Vec<TrialDef> {
     use SensorKind::*;
     use TableKind::*;
     vec![
@@ -98,8 +157,9 @@ pub fn trials() -> Vec<TrialDef> {
             0.837 / TWO_PI,
             19.7,
             7,
+            (RAD3, RAD3),
         ),
-        def("gyro_v", Gyro, Vert, 0.12, 0.16, 20.0, 13),
+        def("gyro_v", Gyro, Vert, 0.12, 0.16, 20.0, 13, (HZ2, HZ2)),
         def(
             "watson_h",
             Watson,
@@ -108,17 +168,54 @@ pub fn trials() -> Vec<TrialDef> {
             1.06 / TWO_PI,
             20.0,
             19,
+            (RAD3, RAD2),
         ),
-        def("watson_v", Watson, Vert, 0.12, 0.12, 20.0, 21),
-        def("humino_012", Humino, Vert, 0.16, 0.12, 20.0, 22),
-        def("humino_030", Humino, Vert, 0.16, 0.30, 20.0, 23),
-        def("schinc_011", Schinc, Vert, 0.16, 0.11, 20.0, 24),
-        def("schinc_021", Schinc, Vert, 0.16, 0.21, 20.0, 25),
-        def("schinc_031", Schinc, Vert, 0.16, 0.31, 20.0, 26),
-        def("schacc_h_031", Schacc, Horiz, 0.12, 0.31, 20.0, 27),
-        def("schacc_h_020", Schacc, Horiz, 0.16, 0.20, 20.0, 28),
-        def("schacc_v_032", Schacc, Vert, 0.096, 0.32, 20.0, 29),
-        def("schacc_v_020", Schacc, Vert, 0.16, 0.20, 20.0, 30),
+        def("watson_v", Watson, Vert, 0.12, 0.12, 20.0, 21, (HZ2, HZ2)),
+        def("humino_012", Humino, Vert, 0.16, 0.12, 20.0, 22, (HZ2, HZ2)),
+        def("humino_030", Humino, Vert, 0.16, 0.30, 20.0, 23, (HZ2, HZ2)),
+        def("schinc_011", Schinc, Vert, 0.16, 0.11, 20.0, 24, (HZ2, HZ2)),
+        def("schinc_021", Schinc, Vert, 0.16, 0.21, 20.0, 25, (HZ2, HZ2)),
+        def("schinc_031", Schinc, Vert, 0.16, 0.31, 20.0, 26, (HZ2, HZ2)),
+        def(
+            "schacc_h_031",
+            Schacc,
+            Horiz,
+            0.12,
+            0.31,
+            20.0,
+            27,
+            (HZ2, HZ2),
+        ),
+        def(
+            "schacc_h_020",
+            Schacc,
+            Horiz,
+            0.16,
+            0.20,
+            20.0,
+            28,
+            (HZ2, HZ2),
+        ),
+        def(
+            "schacc_v_032",
+            Schacc,
+            Vert,
+            0.096,
+            0.32,
+            20.0,
+            29,
+            (0.001, HZ2),
+        ),
+        def(
+            "schacc_v_020",
+            Schacc,
+            Vert,
+            0.16,
+            0.20,
+            20.0,
+            30,
+            (HZ2, HZ2),
+        ),
     ]
 }
 
@@ -316,6 +413,8 @@ pub struct PaperReport {
     pub incidental: Vec<incidental_fit::IncidentalRow>,
     /// MAGIC-NOTES §6, checked.
     pub checks: Vec<checks::CheckRow>,
+    /// Every row of `checks` over seeds 1..=`PaperOptions::seeds`.
+    pub spread: Vec<checks::SeedSpread>,
     pub total: Duration,
 }
 
@@ -390,7 +489,8 @@ pub fn generate_with_progress(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
-    let total = defs.len() + n_figures + 1;
+    let seed_jobs = options.seeds as usize * defs.len();
+    let total = defs.len() + n_figures + seed_jobs + 1;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let step = |stage: &'static str| {
         let done = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -470,7 +570,42 @@ pub fn generate_with_progress(
 
     let incidental = incidental_fit::recover_table1(&trials).map_err(PaperError::Report)?;
     let checks = checks::memo_checks(&trials, &incidental).map_err(PaperError::Report)?;
-    let (md, html) = report::write(out, &specs, &images, &trials, &incidental, &checks)
+
+    // The same checks over seeds 1..=N, each trial set in its own folder
+    // under the staging folder, removed once read (the report keeps the
+    // numbers; the figures' trials stay under trials/).
+    // One seed at a time (its thirteen trials on the pool), so only one
+    // seed's frames are held.
+    let seeds_dir = out.join("seeds");
+    let mut per_seed = Vec::new();
+    for s in 1..=options.seeds {
+        let dir = seeds_dir.join(format!("seed{s}"));
+        let results = parallel(
+            &pool,
+            &trials_for_seed(s),
+            |d| run_trial(d, &dir),
+            || step("checking claims over seeds"),
+        );
+        let mut set = BTreeMap::new();
+        for r in results {
+            let r = r?;
+            set.insert(r.def.key, r);
+        }
+        let inc = incidental_fit::recover_table1(&set)
+            .map_err(|e| PaperError::Report(format!("seed {s}: {e}")))?;
+        per_seed.push(
+            checks::memo_checks(&set, &inc)
+                .map_err(|e| PaperError::Report(format!("seed {s}: {e}")))?,
+        );
+        std::fs::remove_dir_all(&dir)
+            .map_err(|e| PaperError::Report(format!("removing '{}': {e}", dir.display())))?;
+    }
+    if seeds_dir.exists() {
+        std::fs::remove_dir_all(&seeds_dir)
+            .map_err(|e| PaperError::Report(format!("removing '{}': {e}", seeds_dir.display())))?;
+    }
+    let spread = checks::spread_over_seeds(&checks, &per_seed);
+    let (md, html) = report::write(out, &specs, &images, &trials, &incidental, &checks, &spread)
         .map_err(PaperError::Report)?;
     staging.commit(&final_out, &state, "paper")?;
     // The paths as the caller named them, now that the folder is in place.
@@ -490,6 +625,7 @@ pub fn generate_with_progress(
         figure_times,
         incidental,
         checks,
+        spread,
         total: started.elapsed(),
     })
 }

@@ -1,6 +1,6 @@
 //! report.md and the self-contained report.html.
 
-use super::checks::{verdict, CheckKind, CheckRow};
+use super::checks::{verdict, CheckKind, CheckRow, SeedSpread};
 use super::figures::{schaevitz_oscillator, schaevitz_rows, FigureSpec};
 use super::incidental_fit::{IncidentalRow, Part};
 use super::TrialResult;
@@ -61,7 +61,49 @@ fn md_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
     }
 }
 
-const INCIDENTAL_NOTE: &str = "Each angle is mean + amp·sin(θ − phase) in the arm angle θ (Eq. 4), fitted by linear least squares on [1, sin θ, cos θ] (`magic::paper::incidental_fit`). Roll β and pitch γ come from the gyro package's measured pitch (frame 51) and roll (52): on either table the package sees the bracket's tilt turned by the table angle φ (frame 2), which is undone exactly before the fit. The package cannot see yaw α (a turn about the vertical leaves its vertical reference alone), so α comes from the Watson rate sensor on the yawing table: its rate less the scaled encoder rate is α̇ = ω dα/dθ; divided by ω (armfit's ω0 and Eq. 6's series, frame 22) and integrated in θ it gives α's amplitude and phase (its mean is zero by the memo's definition). Means carry the gyro package's vertical-reference error (up to 0.2°, drawn per trial by the twin), which no fit can separate from them; phases carry the 2.1-2.2° of arm angle by which the macros' two-sample θ shift (0.667 s) exceeds the filter's delay (armfit's filter_delay_s, 0.616 s) at the arm frequency. Both are known from the trial (trial.toml's platform errors, armfit's delay), so the table gives the recovered value as fitted and corrected for them; the corrected means agree with the twin to 0.004° and the corrected phases to 0.5°.";
+/// Table 1's note, its numbers from this run: the spread of the phase
+/// correction and of armfit's filter delay over the trials used, and how
+/// far the uncorrected and the corrected values land from the twin's.
+fn incidental_note(rows: &[IncidentalRow]) -> String {
+    let range = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        })
+    };
+    let worst = |part: Part, corrected: bool| {
+        rows.iter()
+            .filter(|r| r.part == part)
+            .map(|r| {
+                if corrected {
+                    r.corrected_error_deg()
+                } else {
+                    r.error_deg()
+                }
+                .abs()
+            })
+            .fold(0.0f64, f64::max)
+    };
+    let (plo, phi) = range(
+        &mut rows
+            .iter()
+            .filter(|r| r.part == Part::Phase)
+            .map(|r| r.correction_deg),
+    );
+    let (ulo, uhi) = range(
+        &mut rows
+            .iter()
+            .filter(|r| r.part == Part::Phase)
+            .map(|r| r.error_deg()),
+    );
+    format!(
+        "Each angle is mean + amp·sin(θ − phase) in the arm angle θ (Eq. 4), fitted by linear least squares on [1, sin θ, cos θ] (`magic::paper::incidental_fit`). Roll β and pitch γ come from the gyro package's measured pitch (frame 51) and roll (52): on either table the package sees the bracket's tilt turned by the table angle φ (frame 2), which is undone exactly before the fit. The package cannot see yaw α (a turn about the vertical leaves its vertical reference alone), so α comes from the Watson rate sensor on the yawing table: its rate less the scaled encoder rate is α̇ = ω dα/dθ; divided by ω (armfit's ω0 and Eq. 6's series, frame 22) and integrated in θ it gives α's amplitude and phase (its mean is zero by the memo's definition). \"recovered\" uses only what the memo had (the channels, armfit); the columns marked ORACLE add what only the twin knows. Means carry the gyro package's vertical-reference error (up to 0.2°, drawn per trial by the twin), which no fit can separate from them; phases carry the {plo:.1}-{phi:.1}° of arm angle by which the macros' two-sample θ shift (0.667 s) exceeds armfit's filter delay at the arm frequency (a correction the memo could have made). Uncorrected, this run's means are within {:.3}° and its phases {:+.1} to {:+.1}° of the twin; the ORACLE column, corrected also by trial.toml's platform errors (the twin's hidden answers, circular by construction), agrees to {:.3}° in the means and {:.1}° in the phases.",
+        worst(Part::Mean, false),
+        ulo,
+        uhi,
+        worst(Part::Mean, true),
+        worst(Part::Phase, true),
+    )
+}
 
 const CHECKS_NOTE: &str = "Every number of MAGIC-NOTES §6 beside what this pipeline measures on the simulated trials. Each row is a memo claim (the memo's number against ours, where ours follows from the physics the twin simulates, not from a constant it was built with) or a twin-consistency check (we recover a constant the twin was built with from the memo: Table 1's motion, the Butterworth, the 1 % coupling, the 3.18 scale, the platform error, the Schaevitz constants fitted to the memo's calculated table); only the first kind tests the memo. The range in the second column is the one we test against, with the reason in the memo's wording; a FAIL is reported as found, with its likely cause in the last column.";
 
@@ -92,13 +134,13 @@ fn incidental_rows(rows: &[IncidentalRow]) -> Vec<Vec<String>> {
                 r.part.name().to_string(),
                 r.table.to_string(),
                 format!("{:.*}°", if phase { 0 } else { 2 }, r.memo_deg),
-                twin,
                 format!("{:.*}°", digits, r.recovered_deg),
+                twin,
+                format!("{:+.*}°", digits + 1, r.error_deg()),
+                format!("±{}°", r.part.tolerance_deg()),
                 correction,
                 format!("{:.*}°", digits, r.corrected_deg()),
-                format!("{:+.*}°", digits + 1, r.error_deg()),
                 format!("{:+.*}°", digits + 1, r.corrected_error_deg()),
-                format!("±{}°", r.part.tolerance_deg()),
                 r.source.clone(),
             ]
         })
@@ -110,13 +152,13 @@ const INCIDENTAL_HEADER: [&str; 12] = [
     "part",
     "table",
     "memo Table 1",
-    "twin (macro expt)",
-    "recovered (uncorrected)",
-    "correction (known from the trial)",
-    "recovered, corrected",
-    "uncorrected − twin",
-    "corrected − twin",
-    "tolerance (uncorrected)",
+    "recovered (from the channels only)",
+    "twin (built with, macro expt)",
+    "recovered − twin",
+    "tolerance",
+    "ORACLE: correction (trial.toml, armfit)",
+    "ORACLE: recovered, corrected",
+    "ORACLE: corrected − twin",
     "from",
 ];
 
@@ -210,6 +252,66 @@ fn osc_note() -> String {
     )
 }
 
+/// The spread table: per row, min / median / max over seeds 1..=N and
+/// how many seeds pass.
+fn spread_rows(spread: &[SeedSpread]) -> Vec<Vec<String>> {
+    spread
+        .iter()
+        .map(|s| {
+            let (lo, med, hi) = s.min_median_max();
+            let f = |x: f64| {
+                format!(
+                    "{}{}",
+                    num(x),
+                    if s.unit.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {}", s.unit)
+                    }
+                )
+            };
+            vec![
+                s.kind.name().to_string(),
+                s.id.to_string(),
+                s.claim.clone(),
+                f(lo),
+                f(med),
+                f(hi),
+                format!("{}/{}", s.passes, s.seeds),
+                s.verdict().to_string(),
+            ]
+        })
+        .collect()
+}
+
+const SPREAD_HEADER: [&str; 8] = [
+    "kind",
+    "row",
+    "claim",
+    "min",
+    "median",
+    "max",
+    "seeds passing",
+    "verdict over seeds",
+];
+
+/// The constants the twin was built with: a row that recovers one of
+/// these tests the pipeline, not the memo.
+fn built_in_rows() -> Vec<Vec<String>> {
+    use crate::memo::sensors as s;
+    let osc = schaevitz_oscillator();
+    vec![
+        vec!["data system".into(), format!("{}-pole Butterworth at {} Hz, sampled at {} Hz", crate::memo::FILTER_ORDER, crate::memo::FILTER_CORNER_HZ, crate::memo::SAMPLE_HZ), "the memo's data system".into()],
+        vec!["incidental motion".into(), "Table 1 as macro expt gives it (radians)".into(), "macro expt".into()],
+        vec!["gyro package".into(), format!("platform error drawn up to {}° per trial, held constant; {} pitch-to-roll coupling", s::GYRO_VERTICAL_ERROR_DEG, s::GYRO_PITCH_TO_ROLL), "memo: \"0.2° or so off\", \"suppose ... 1%\"".into()],
+        vec!["Watson".into(), format!("true scale {} °/s/V (nominal {}); leak {:e} (°/s)/(m/s²)", s::WATSON_TRUE_DEG_S_PER_V, s::WATSON_NOMINAL_DEG_S_PER_V, s::WATSON_ACCEL_LEAK_DEG_S_PER_M_S2), "memo: 3.18 found, < 1/1000".into()],
+        vec!["Humphrey inclinometer".into(), format!("{} Hz, damping {}", s::HUMPHREY_INCLINOMETER_HZ, s::HUMPHREY_INCLINOMETER_DAMPING_RATIO), "maker, as the memo quotes".into()],
+        vec!["Schaevitz inclinometer".into(), format!("{:.2} Hz, decay {} 1/s", osc.natural_rad_s / (2.0 * std::f64::consts::PI), osc.decay_per_s), "fitted by us to the memo's calculated table".into()],
+        vec!["LSMP-2".into(), format!("true {} V/g against the nominal {} ({:+.0} %), {} Hz, damping {}", s::LSMP2_TRUE_V_PER_G, s::LSMP2_NOMINAL_V_PER_G, 100.0 * (s::LSMP2_TRUE_V_PER_G / s::LSMP2_NOMINAL_V_PER_G - 1.0), s::LSMP2_HZ, s::LSMP2_DAMPING_RATIO), "memo: \"slightly too small\"".into()],
+        vec!["motors".into(), "each speed placed uniformly within half the memo's last stated digit by the seed".into(), "memo: set by voltage (Fig. 5)".into()],
+    ]
+}
+
 /// "N memo claims checked, M agree; K twin-consistency checks (L recover
 /// what the twin was built with)".
 pub fn check_summary(checks: &[CheckRow]) -> String {
@@ -291,6 +393,7 @@ pub fn write(
     trials: &BTreeMap<&'static str, TrialResult>,
     incidental: &[IncidentalRow],
     checks: &[CheckRow],
+    spread: &[SeedSpread],
 ) -> Result<(PathBuf, PathBuf), String> {
     let inc_rows = incidental_rows(incidental);
     let chk_rows = check_rows(checks);
@@ -327,13 +430,23 @@ pub fn write(
         md.push_str(&format!("| {} |\n", row.join(" | ")));
     }
     md.push_str("\n## Table 1: incidental motion recovered from the simulated trials\n\n");
-    md.push_str(INCIDENTAL_NOTE);
+    md.push_str(&incidental_note(incidental));
     md.push_str("\n\n");
     md_table(&mut md, &INCIDENTAL_HEADER, &inc_rows);
     md.push_str(&format!("\n## MAGIC-NOTES §6: {summary}\n\n"));
     md.push_str(CHECKS_NOTE);
     md.push_str("\n\n");
     md_table(&mut md, &CHECK_HEADER, &chk_rows);
+    if let Some(n) = spread.first().map(|s| s.seeds).filter(|n| *n > 0) {
+        md.push_str(&format!("\n## Every row over seeds 1-{n}\n\nThe table above is one run (the figures' seeds). Here every trial was run again under each of seeds 1 to {n} (its draws and its motors' speeds within the stated figures) and each row measured the same way: min, median and max of the row's leading number, and on how many seeds it passes. PASS or FAIL here means on every seed; SPLIT, that the verdict depends on the seed.\n\n"));
+        md_table(&mut md, &SPREAD_HEADER, &spread_rows(spread));
+    }
+    md.push_str("\n## What the twin was built with\n\nA row that recovers one of these constants (marked \"twin built with\" where it prints one) tests the pipeline, not the memo.\n\n");
+    md_table(
+        &mut md,
+        &["part", "built-in constant", "from"],
+        &built_in_rows(),
+    );
     let md_path = out.join("report.md");
     crate::io::atomic::write(&md_path, md.as_bytes())
         .map_err(|e| format!("writing report.md: {e}"))?;

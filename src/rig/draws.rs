@@ -72,3 +72,20 @@ pub(super) fn draw_parameters_for(
     };
     (arm, theta_start_rad, table, platform)
 }
+
+/// The stream of the motors' realised speeds ([`stated_speed_errors`]).
+pub(super) const STREAM_MOTORS: u64 = 4;
+
+/// Where a motor's realised speed lies within the memo's stated figure:
+/// two uniform deviates in −1..1, (arm, table), from their own stream so
+/// that no other draw of the seed moves. The memo sets each speed by the
+/// voltage on a DC motor ("the centre frequency is determined by the
+/// voltage applied", Fig. 5) and states the result to two or three
+/// figures, so a trial "at 0.16 and 0.12 Hz" ran anywhere within half the
+/// last digit of each: never exactly 4:3. `magic simulate` runs the
+/// frequencies it is given exactly; `magic paper` places its trials with
+/// these (docs/rig.md, "The motors' realised speeds").
+pub fn stated_speed_errors(seed: u64) -> (f64, f64) {
+    let mut rng = rng(seed, STREAM_MOTORS);
+    (rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
+}
