@@ -41,7 +41,7 @@ const MIN_HYBRID_SCORE: f64 = 0.9999;
 /// Largest fraction of pixels allowed to differ at all (0.01 % = 70 pixels).
 const MAX_CHANGED_PIXEL_FRACTION: f64 = 0.0001;
 
-/// The figure kinds of `src/paper/figures.rs`, one golden each: (golden
+/// The figure kinds of `src/paper/figures/`, one golden each: (golden
 /// name, memo figure, the frame that a 1 % change is applied to).
 const GOLDENS: [(&str, u32, i64); 7] = [
     // One PSD on a log axis, its peaks named.

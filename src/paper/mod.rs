@@ -282,7 +282,8 @@ impl TrialResult {
 
 /// Frames kept from every trial (cheap: 2048 points each).
 const KEPT_FRAMES: &[i64] = &[
-    1, 2, 6, 7, 9, 17, 22, 26, 27, 28, 29, 30, 32, 34, 35, 36, 40, 46, 47, 51, 52, 53, 54, 56,
+    1, 2, 6, 7, 9, 17, 22, 25, 26, 27, 28, 29, 30, 32, 34, 35, 36, 38, 40, 46, 47, 51, 52, 53, 54,
+    56,
 ];
 
 /// Why the paper could not be made. Each names the trial, the figure or
