@@ -603,7 +603,22 @@ fn schacc_vert() {
         "schacc",
         21,
     );
-    check_a(&c, 36, sfore, At::Arm, "strapdown fore-aft (arm delay)");
+    // Frame 36 is dominated by g·sin φ at the table frequency (0.20 Hz),
+    // so the truth must be read at the filter's delay there: read at the
+    // arm frequency's (0.16 Hz, a few ms shorter) it fits worse, though
+    // by little, since the Butterworth's delay is flat to 1 % this low.
+    let (at_arm, _) = check_a(&c, 36, sfore, At::Arm, "strapdown fore-aft (arm delay)");
+    let (at_table, _) = check_a(&c, 36, sfore, At::Table, "strapdown fore-aft");
+    assert!(
+        at_table <= at_arm,
+        "{}: the table frequency's delay fits 36 worse ({at_table:.3} %) than the arm's ({at_arm:.3} %)",
+        c.label
+    );
+    assert!(
+        at_arm < 2.0,
+        "{}: {at_arm:.3} % at the arm's delay",
+        c.label
+    );
     assert_a(&c, 36, sfore, At::Table, "strapdown fore-aft");
     assert_a(&c, 34, fore, At::Arm, "level fore-aft");
     schacc_gain(&c, 36);

@@ -324,7 +324,7 @@ fn no_stale_goldens() {
 /// independent of what the figure builder measures).
 #[test]
 fn time_plots_show_100_s_and_one_and_a_half_beats() {
-    for number in [7, 17, 19, 24] {
+    for number in [7, 17, 19] {
         let f = figure(number, None);
         let def = &simulated()[figure_trials(number).unwrap()[0]].def;
         let beat = 1.0 / (def.table_hz - def.arm_hz).abs();
@@ -337,6 +337,26 @@ fn time_plots_show_100_s_and_one_and_a_half_beats() {
             );
         }
     }
+}
+
+/// Figs. 24-26 are zoomed on a zero crossing so that their lag of a
+/// fraction of a second is visible: the x range is 2.5 table periods, the
+/// series lie inside it, and the bar spans the crossing of 40 to that of 51
+/// (lag within 0.1 s of the sine fits' 0.70 s at 0.11 Hz: the arm-frequency
+/// term moves a single crossing by up to that).
+#[test]
+fn fig24_is_zoomed_on_its_delay_bar() {
+    let f = figure(24, None);
+    let def = &simulated()["schinc_011"].def;
+    let (lo, hi) = f.x_axis.range.expect("a zoomed x range");
+    assert!(((hi - lo) - 2.5 / def.table_hz).abs() < 1e-9, "{lo}-{hi}");
+    for s in &f.series {
+        assert!(s.x.iter().all(|x| (lo..=hi).contains(x)), "{}", s.label);
+    }
+    let bar = f.bars.first().expect("the delay bar");
+    assert!(bar.x0 > lo && bar.x0 + bar.length < hi);
+    assert!((bar.length - 0.704).abs() < 0.1, "lag {} s", bar.length);
+    assert_eq!(bar.y, 0.0, "drawn on the zero crossing");
 }
 
 /// Figs. 19 and 21 draw the rate at the memo's 3.18 °/s/V: frame 51 (read at
@@ -837,5 +857,60 @@ fn a_scaled_png_records_its_resolution() {
         let decoded = image::load_from_memory(&png).expect("decodes").to_rgb8();
         let k = scale as u32;
         assert_eq!(decoded.dimensions(), (1000 * k, 700 * k));
+    }
+}
+
+/// The goldens detect change; this checks they show the right data: every
+/// time-plot series whose label names a frame ("measured (frame 51)",
+/// "fore-aft (27)", "frame 51 × 3.18/3") carries exactly that frame's
+/// values (times the named factor) at the same instants of its trial.
+#[test]
+fn golden_time_plots_draw_the_frames_they_name() {
+    let trials = simulated();
+    for number in [7u32, 17, 19, 24] {
+        let figure = figure(number, None);
+        let key = figure_trials(number).unwrap()[0];
+        let t = &trials[key];
+        let mut checked = 0;
+        for s in &figure.series {
+            let Some(inner) = s
+                .label
+                .rsplit_once('(')
+                .and_then(|(_, r)| r.strip_suffix(')'))
+            else {
+                continue;
+            };
+            let inner = inner.trim_start_matches("frame ");
+            let (frame, factor) = match inner.split_once(" × ") {
+                Some((f, ratio)) => {
+                    let (a, b) = ratio.split_once('/').expect("a ratio a/b");
+                    (f, a.parse::<f64>().unwrap() / b.parse::<f64>().unwrap())
+                }
+                None => (inner, 1.0),
+            };
+            let Ok(frame) = frame.parse::<i64>() else {
+                continue;
+            };
+            let values = t.frame(frame);
+            assert!(!values.is_empty(), "Figure {number}: frame {frame} kept");
+            assert!(!s.x.is_empty(), "Figure {number}: '{}' is empty", s.label);
+            for (x, y) in s.x.iter().zip(&s.y) {
+                let k =
+                    t.x.iter()
+                        .position(|tx| tx == x)
+                        .expect("an instant of the trial");
+                assert!(
+                    (y - factor * values[k]).abs() <= 1e-12 * (1.0 + y.abs()),
+                    "Figure {number}: '{}' at {x} s is {y}, frame {frame} × {factor} is {}",
+                    s.label,
+                    factor * values[k]
+                );
+            }
+            checked += 1;
+        }
+        assert!(
+            checked >= 2,
+            "Figure {number}: only {checked} series named a frame"
+        );
     }
 }

@@ -76,7 +76,9 @@ fn the_mahony_filter_in_a_script_holds_pitch_where_an_inclinometer_cannot() {
     let inclinometer = number(&r, "inclinometer_rms_err_deg");
     // The target: the fused pitch within 0.3° RMS of `accs`.
     // Measured: 0.093° (kp 0.02, ki kp²; the set-up's seed, 0.098° at seed 1).
-    assert!(pitch <= 0.3, "pitch error {pitch}° RMS");
+    // Asserted at the measured value plus a quarter (0.027°), room for a
+    // changed noise stream, not for a worse filter.
+    assert!(pitch <= 0.12, "pitch error {pitch}° RMS (measured 0.093°)");
     // The accelerometer alone sees the tilt of the specific force: on the
     // arm (ω²R = 1.01²·0.75 ≈ 0.76 m/s² at 0.16 Hz) the error swings by
     // about atan(0.76/9.8) ≈ 4.4°, the memo's inclinometer excess, so its

@@ -210,8 +210,12 @@ fn paper_writes_every_figure_and_both_reports() {
     }
     // The twin's roll follows the calculation closely: correlation > 0.9.
     assert!(v("gyro_roll_qualitative") > 0.9);
-    // Its Schaevitz stays inside the dashed bounds: no excess at all.
-    assert!(v("schaevitz_deviation_like_humphrey") < 0.0);
+    // Its Schaevitz (Eq. 12 gains 0.92 at 0.11 Hz on the pitch, 0.87 at
+    // the arm's 0.16 Hz on the 4.46° acceleration term) exceeds the bound
+    // by at most 0.92·20.3 + 0.87·4.46 − 20.3 = 2.2° (both in phase), so
+    // its largest excess must stay under 2.2° plus 0.3° of noise and
+    // harmonic: short of the Humphrey's 4.0-5.0°.
+    assert!(v("schaevitz_deviation_like_humphrey") < 2.5);
     // Every row over seeds 1-2: same rows in the same order, each with a
     // value per seed, its count of passes, and its line in the report.
     assert_eq!(report.spread.len(), report.checks.len());

@@ -150,3 +150,49 @@ fn incidental_angles_reach_the_sensor_attitude() {
     // Yaw and roll are small, so pitch extraction is within their product.
     assert!((pitch - expected).abs() < 2e-4, "{pitch} vs {expected}");
 }
+
+/// `magic::dsp::allan::allan` (the overlapping Allan deviation the rig's
+/// noise models are checked with) against allantools' `oadev` on the same
+/// 2000-sample series at the same octave averaging times:
+/// tests/fixtures/allan/oadev_2000.txt, made by make_oadev.py beside it.
+/// Both evaluate the same sums in binary64 from the same values; allantools
+/// integrates without removing the mean and sums in another order, so they
+/// agree to rounding (measured: within 1e-12 relative), asserted at 1e-9.
+#[test]
+fn allan_matches_allantools_oadev() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/allan/oadev_2000.txt"
+    ))
+    .expect("the fixture");
+    let mut section = "";
+    let (mut rate, mut want, mut data) = (0.0, Vec::new(), Vec::new());
+    for line in text.lines() {
+        if let Some(rest) = line.strip_prefix("# rate ") {
+            rate = rest.parse::<f64>().unwrap();
+        } else if let Some(rest) = line.strip_prefix("# ") {
+            section = if rest.starts_with("tau") {
+                "tau"
+            } else if rest == "data" {
+                "data"
+            } else {
+                ""
+            };
+        } else if section == "tau" {
+            let (t, d) = line.split_once(' ').unwrap();
+            want.push((t.parse::<f64>().unwrap(), d.parse::<f64>().unwrap()));
+        } else if section == "data" {
+            data.push(line.parse::<f64>().unwrap());
+        }
+    }
+    assert_eq!(data.len(), 2000);
+    let got = magic::dsp::allan::allan(&data, 1.0 / rate).expect("allan");
+    assert_eq!(got.tau.len(), want.len(), "taus {:?}", got.tau);
+    for ((t, d), (wt, wd)) in got.tau.iter().zip(&got.adev).zip(&want) {
+        assert!((t - wt).abs() < 1e-12, "tau {t} vs {wt}");
+        assert!(
+            (d - wd).abs() <= 1e-9 * wd,
+            "oadev at {t} s: {d} vs allantools {wd}"
+        );
+    }
+}

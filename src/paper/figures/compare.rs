@@ -17,6 +17,9 @@ pub struct Agreement {
     pub lag_s: f64,
     /// The normalised cross-correlation at that peak (1 = same shape).
     pub correlation: f64,
+    /// Least-squares slope of measured on calculated (zero lag): the
+    /// amplitude ratio noise does not bias, unlike half the peak-to-peak.
+    pub slope: f64,
 }
 
 /// Measures [`Agreement`] of `m` against `c`, sampled at 3 Hz.
@@ -62,6 +65,16 @@ pub fn agreement(m: &[f64], c: &[f64]) -> Agreement {
     let ss = |v: &[f64], mean: f64| v.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
     let norm = (ss(m, mm) * ss(c, mc)).sqrt();
     let correlation = if norm > 0.0 { b / norm } else { 0.0 };
+    let scc = ss(c, mc);
+    let slope = if scc > 0.0 {
+        m.iter()
+            .zip(c)
+            .map(|(x, y)| (x - mm) * (y - mc))
+            .sum::<f64>()
+            / scc
+    } else {
+        f64::NAN
+    };
     Agreement {
         measured_amplitude: half_pp(m),
         calculated_amplitude: half_pp(c),
@@ -69,6 +82,7 @@ pub fn agreement(m: &[f64], c: &[f64]) -> Agreement {
         mean_difference: mm - mc,
         lag_s: lag_samples / SAMPLE_HZ,
         correlation,
+        slope,
     }
 }
 
@@ -99,7 +113,8 @@ pub(super) fn agreement_note(a: &Agreement, unit: &str) -> String {
         )
     };
     format!(
-        "Measured over the window shown: amplitude (half peak-to-peak) {}{unit} measured against {}{unit} calculated; measured − calculated has rms {}{unit} and mean {}{unit}; {lag}.",
+        "Measured over the window shown: regression slope of measured on calculated {:.3} (half the peak-to-peak, which noise inflates: {}{unit} measured against {}{unit} calculated); measured − calculated has rms {}{unit} and mean {}{unit}; {lag}.",
+        a.slope,
         sig(a.measured_amplitude),
         sig(a.calculated_amplitude),
         sig(a.rms_difference),

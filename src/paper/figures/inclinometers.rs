@@ -148,7 +148,23 @@ pub(super) fn inclinometer(
         // bar runs from the expected reading's crossing to the reading's.
         let period = 1.0 / t.def.table_hz;
         if let Some((c40, c51)) = crossing_lag(t) {
-            fig.x_axis.range = Some((c40 - 0.75 * period, c40 + 1.75 * period));
+            let (lo, hi) = (c40 - 0.75 * period, c40 + 1.75 * period);
+            // A sample inside each edge: a marker is wider than its point.
+            let margin = 1.0 / SAMPLE_HZ;
+            fig.x_axis.range = Some((lo, hi));
+            // Only the zoom's samples: a line to a point past the range
+            // would be drawn past the plot's edge.
+            for series in &mut fig.series {
+                let (x, y): (Vec<f64>, Vec<f64>) = series
+                    .x
+                    .iter()
+                    .zip(&series.y)
+                    .filter(|(x, _)| (lo + margin..=hi - margin).contains(*x))
+                    .map(|(x, y)| (*x, *y))
+                    .unzip();
+                series.x = x;
+                series.y = y;
+            }
             fig.push_bar(DelayBar::new(
                 c40,
                 c51 - c40,
@@ -159,7 +175,7 @@ pub(super) fn inclinometer(
                 ),
             ));
             extra.push_str(&format!(
-                " Zoomed to {:.1}-{:.1} s. The bar runs from an upward zero crossing of the expected reading (40, {c40:.2} s) to the matching one of the reading (51, {c51:.2} s): {:.2} s measured there, {fitted:.3} s by sine fits of the whole record at the table frequency.",
+                " The plot is zoomed to {:.1}-{:.1} s of that window (the numbers above are over the whole window). The bar runs from an upward zero crossing of the expected reading (40, {c40:.2} s) to the matching one of the reading (51, {c51:.2} s): {:.2} s measured there, {fitted:.3} s by sine fits of the whole record at the table frequency.",
                 c40 - 0.75 * period,
                 c40 + 1.75 * period,
                 c51 - c40

@@ -219,7 +219,7 @@ pub(super) fn figure_20(
             .map_or(f64::NAN, |(_, p)| *p);
         let mut fig = Figure::new("Figure 20")
             .x_label("Frequency (Hz)")
-            .y_label("Rate PSD ((°/s)²/Hz)")
+            .y_label("Rate, (°/s)²/Hz")
             .log_y()
             .with_series(boundary)
             .with_series(Series::line(
@@ -227,18 +227,11 @@ pub(super) fn figure_20(
                 fr,
                 pr,
             ));
-        fig.push_note(Note::new(
-            w_hz,
-            at_w,
-            format!(
-                "ω: {:.3} °/s = α̇ {yaw_rate:.3} + leak {leak:.4}",
-                at_arm.amp
-            ),
-        ));
+        fig.push_note(Note::new(w_hz, at_w, format!("ω {:.2} °/s", at_arm.amp)));
         // The acceleration in a panel of its own: on one log axis with the
         // rate its ω peak sat under the rate's, unlabelled.
         fig.select_panel(1);
-        fig.set_y_label("Acceleration PSD ((m/s²)²/Hz)".into());
+        fig.set_y_label("Accel., (m/s²)²/Hz".into());
         fig.set_log_y();
         fig.push_series(Series::dashed("fore-aft acceleration (27)", fa, pa));
         fig.select_panel(0);
@@ -246,7 +239,7 @@ pub(super) fn figure_20(
             number,
             trials: vec![t.def.key],
             figure: fig.caption(format!(
-                "Power spectra (Welch, three half-overlapping 1024-sample Hann segments). Upper panel: the Watson rate, multiplied by 1000 below 0.132 Hz as in the memo (the boundary a grey dashed vertical line), so that any response at the arm frequency ω = {w_hz:.4} Hz shows; its ω peak is {at_w:.3e} (°/s)²/Hz as drawn. Lower panel: the fore-aft acceleration (dashed). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. At ω the rate's amplitude (a θ-sinusoid fit) is {:.3} °/s against {:.2} °/s at the table drive ν: {ratio:.2e} in amplitude, {:.2e} in power. Of it, the incidental yaw rate α̇ (ω0 × the recovered yaw amplitude {:.3}°) is {yaw_rate:.3} °/s, real motion the encoder does not see; the acceleration leak, {:.0e} (°/s)/(m/s²) (twin built with) times the fore-aft amplitude {:.3} m/s² at ω, is {leak:.4} °/s, {:.1e} of the table-drive amplitude (both as frame 51 reads them, at the maker's scale; they add with their phases, not their sizes). {}",
+                "Power spectra (Welch, three half-overlapping 1024-sample Hann segments). Upper panel: the Watson rate, multiplied by 1000 below 0.132 Hz as in the memo (the boundary a grey dashed vertical line), so that any response at the arm frequency ω = {w_hz:.4} Hz shows; its ω peak is {at_w:.3e} (°/s)²/Hz as drawn. Lower panel: the fore-aft acceleration (dashed). Peaks found on the rate spectrum (unmagnified, within three decades of the largest): {}; on the acceleration spectrum: {}. At ω the rate's amplitude (a θ-sinusoid fit) is {:.3} °/s against {:.2} °/s at the table drive ν: {ratio:.2e} in amplitude, {:.2e} in power. Of it, the incidental yaw rate α̇ (ω0 × the recovered yaw amplitude {:.3}°) is {yaw_rate:.3} °/s, real motion the encoder does not see; the acceleration leak, {:.0e} (°/s)/(m/s²) (twin built with) times the fore-aft amplitude {:.3} m/s² at ω, is {leak:.2e} °/s, {:.1e} of the table-drive amplitude (both as frame 51 reads them, at the maker's scale; they add with their phases, not their sizes). {}",
                 peaks_note(&rate_peaks),
                 peaks_note(&named_peaks(&sa, t)),
                 at_arm.amp,
