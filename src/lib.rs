@@ -5,6 +5,7 @@
 pub mod armfit;
 pub mod batch;
 pub mod budget;
+pub mod characterise;
 pub mod classic;
 pub mod cli;
 pub mod dsp;

@@ -2,6 +2,7 @@
 //! Nothing here computes; every subcommand is a thin call into a module.
 
 mod batch;
+mod characterise;
 mod classic;
 mod error;
 mod paper;
@@ -47,6 +48,8 @@ enum Command {
     Compare(classic::CompareArgs),
     /// A Bode sweep on the twin: one trial per table frequency, gain and phase against the model, bode.csv and bode.png.
     Sweep(sweep::SweepArgs),
+    /// A sensor's calibration sheet from rig trials (planned on the twin, or recorded), each estimate with its standard error.
+    Characterise(characterise::CharacteriseArgs),
     /// List the shipped sensor files (for --sensor NAME): name, channels, description.
     Sensors,
 }
@@ -103,6 +106,7 @@ fn dispatch(command: Command) -> CliResult {
         Command::Translate(args) => classic::translate(args),
         Command::Compare(args) => classic::compare(args),
         Command::Sweep(args) => sweep::sweep(args),
+        Command::Characterise(args) => characterise::characterise(args),
         Command::Sensors => trial::sensors(),
     }
 }

@@ -72,6 +72,17 @@ impl BodeData {
         (gain, phase)
     }
 
+    /// The figure as PNG bytes (for a page that inlines it).
+    pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
+        let (gain, phase) = self.panels();
+        gain.validate()?;
+        phase.validate()?;
+        ensure_font_registered()?;
+        let (pixels, size, ()) =
+            super::output::with_bitmap(BODE_SIZE, 1.0, |root| draw_stacked(root, &gain, &phase))?;
+        super::output::encode_png(&pixels, size, super::output::BASE_DPI)
+    }
+
     /// Saves as PNG or SVG by the extension, whole or not at all.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), PlotError> {
         let path = path.as_ref();

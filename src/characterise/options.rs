@@ -1,0 +1,69 @@
+//! What a characterisation is given and how it fails.
+
+use std::path::PathBuf;
+
+/// Which table orientations the planned programme uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableChoice {
+    Vert,
+    Horiz,
+    Both,
+}
+
+impl TableChoice {
+    pub fn parse(text: &str) -> Result<Self, CharacteriseError> {
+        match text {
+            "vert" => Ok(TableChoice::Vert),
+            "horiz" => Ok(TableChoice::Horiz),
+            "both" => Ok(TableChoice::Both),
+            other => Err(CharacteriseError::Input(format!(
+                "--table '{other}': give vert, horiz or both"
+            ))),
+        }
+    }
+}
+
+/// The options of `magic characterise`.
+#[derive(Debug, Clone)]
+pub struct CharacteriseOptions {
+    /// The sensor file as given (for messages and the sheet).
+    pub sensor_path: String,
+    /// The file's text (the nominal view is read from it).
+    pub sensor_text: String,
+    pub out_dir: PathBuf,
+    /// Recorded trial folders; empty = plan and simulate the programme.
+    pub trials: Vec<PathBuf>,
+    pub table: TableChoice,
+    /// Independent repetitions of the whole planned programme (seeds).
+    pub seeds: usize,
+    /// The small programme (seconds, not minutes).
+    pub quick: bool,
+    /// Worker threads (0 = one per core).
+    pub jobs: usize,
+    /// First seed of the planned trials.
+    pub seed: u64,
+    pub budget: crate::budget::Budget,
+}
+
+/// Why a characterisation failed; nothing is written when it does.
+#[derive(Debug, thiserror::Error)]
+pub enum CharacteriseError {
+    /// Bad options or a programme that cannot give what is asked.
+    #[error("{0}")]
+    Input(String),
+    /// A trial folder that cannot be read.
+    #[error("{0}")]
+    Trial(String),
+    #[error("{0}")]
+    Rig(#[from] crate::rig::RigError),
+    #[error("{0}")]
+    Io(#[from] crate::io::IoError),
+    #[error("{0}")]
+    Budget(#[from] crate::budget::BudgetError),
+    #[error("{0}")]
+    Lock(#[from] crate::batch::BatchError),
+    #[error("{0}")]
+    Plot(String),
+    #[error("cannot start the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+}
