@@ -245,7 +245,7 @@ pub fn run(options: &CharacteriseOptions) -> Result<Characterisation, Characteri
     let mut problems = Vec::new();
     for (ci, ch) in nominal.channels.iter().enumerate() {
         let ms: Vec<&TrialMeasures> = measured.iter().map(|m| &m[ci]).collect();
-        match channel_sheet(ch, &ms, &budget) {
+        match channel_sheet(ch, &ms, &budget, from_trials) {
             Ok(sheet) => channels.push(sheet),
             Err(e) => problems.push(format!("channel {}: {e}", ch.name)),
         }
@@ -281,6 +281,7 @@ fn channel_sheet(
     ch: &crate::rig::channel::ChannelDef,
     ms: &[&TrialMeasures],
     budget: &crate::budget::Budget,
+    from_trials: bool,
 ) -> Result<ChannelSheet, String> {
     let unit = ch.senses.units().to_string();
     let q =
@@ -296,7 +297,14 @@ fn channel_sheet(
     let bode: Vec<estimate::BodeMeasure> = ms.iter().filter_map(|m| m.bode.clone()).collect();
     let pickups: Vec<estimate::PickupMeasure> =
         ms.iter().filter_map(|m| m.pickup.clone()).collect();
-    if bode.is_empty() && pickups.is_empty() && ms.iter().any(|m| m.unexcited.is_some()) {
+    let never = bode.is_empty() && pickups.is_empty() && ms.iter().any(|m| m.unexcited.is_some());
+    if never && !from_trials {
+        // The planned programme keeps the arm still: a levelled platform's
+        // accelerometers see no motion at all. Said, not hidden.
+        notes.push(
+            "no planned trial moves its input (the arm still, the table turning the case about right or down): scale, delay and misalignment need arm runs; measured here are bias and noise only".to_string(),
+        );
+    } else if never {
         let why = ms
             .iter()
             .find_map(|m| m.unexcited.clone())
@@ -314,12 +322,12 @@ fn channel_sheet(
     };
     let mut gain = (1.0, 0.0);
     let mut fit = None;
-    if bode.is_empty() {
+    if bode.is_empty() && !never {
         notes.push(format!(
             "scale and delay: no trial excites the input (the tables turn the case about right and down; {} needs its axis along one of them)",
             ch.name
         ));
-    } else {
+    } else if !bode.is_empty() {
         let f = uncertainty::frequency_fit(&bode)?;
         gain = f.gain;
         let (est, unit_s) = match &ch.scale {
@@ -391,6 +399,14 @@ fn channel_sheet(
                 "deg",
                 "sine fit against the encoders' input",
             ));
+            // The memo's Table 1 prints delays: −phase/ω.
+            let w = TAU * b.freq_hz;
+            quantities.push(q(
+                &format!("delay_at_{name}_hz"),
+                (-g.arg() / w, s / g.norm() / w),
+                "s",
+                "sine fit against the encoders' input, −phase/ω",
+            ));
         }
         fit = Some(f);
     }
@@ -460,6 +476,10 @@ fn channel_sheet(
                 nominal.push((
                     format!("phase_at_{}_hz", fmt_hz(f)),
                     ch.response(f).arg().to_degrees(),
+                ));
+                nominal.push((
+                    format!("delay_at_{}_hz", fmt_hz(f)),
+                    -ch.response(f).arg() / (TAU * f),
                 ));
             }
         }

@@ -96,7 +96,44 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
         .map(|p| TAU * p.freq_hz * p.gain.norm() / p.sigma)
         .collect();
     let dfit = weighted_lsq(&columns, &d, Some(&wd)).ok_or("the delay points cannot be fitted")?;
-    let delay_s = (dfit.coef[0], dfit.cov[0][0].sqrt());
+    // Small lags: −phase/ω, a series in w for any lag or delay. Large ones
+    // (a resonance near or inside the band, where that series diverges):
+    // ω·cot(−phase), exactly linear in w for a second-order lag
+    // (ω0²/2ζ − w/2ζ) and constant for a first-order one, delay 1/c0.
+    let max_lag = points
+        .iter()
+        .map(|p| p.gain.arg().abs())
+        .fold(0.0, f64::max);
+    let delay_s = if max_lag > 20f64.to_radians() {
+        let pts: Vec<&BodeMeasure> = points
+            .iter()
+            .filter(|p| p.gain.arg().abs() < 150f64.to_radians())
+            .collect();
+        let w: Vec<f64> = pts.iter().map(|p| (TAU * p.freq_hz).powi(2)).collect();
+        let deg = degree_for(pts.len()).min(pts.len().saturating_sub(2));
+        let cols: Vec<Vec<f64>> = (0..=deg)
+            .map(|k| w.iter().map(|x| x.powi(k as i32)).collect())
+            .collect();
+        let y: Vec<f64> = pts
+            .iter()
+            .map(|p| TAU * p.freq_hz / (-p.gain.arg()).tan())
+            .collect();
+        let wy: Vec<f64> = pts
+            .iter()
+            .map(|p| {
+                let sp = p.gain.arg().sin();
+                sp * sp * p.gain.norm() / (TAU * p.freq_hz * p.sigma)
+            })
+            .collect();
+        let cf = weighted_lsq(&cols, &y, Some(&wy)).ok_or("the phase points cannot be fitted")?;
+        let c0 = cf.coef[0];
+        if c0 <= 0.0 {
+            return Err("the phase fit gives no lag at zero frequency".into());
+        }
+        (1.0 / c0, cf.cov[0][0].sqrt() / (c0 * c0))
+    } else {
+        (dfit.coef[0], dfit.cov[0][0].sqrt())
+    };
     // Half power: c1 w + c2 w² = c0 at the smallest w > 0.
     let c1 = fit.coef[1];
     let c2 = if deg >= 2 { fit.coef[2] } else { 0.0 };
