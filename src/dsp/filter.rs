@@ -98,9 +98,10 @@ pub fn sosfilt_in_place(sos: &[Section], out: &mut [f64], zi: Option<&[[f64; 2]]
         .expect("an unlimited budget has no deadline");
 }
 
-/// The samples one sweep runs between two ticks of the meter: long enough
-/// that the sections' states stay in registers for most of the work.
-const SWEEP_CHUNK: usize = 1 << 14;
+/// The samples each group of sections runs at a time: the chunk stays in
+/// the cache while every group passes over it, and the meter ticks once a
+/// chunk.
+const SWEEP_CHUNK: usize = 1 << 12;
 
 /// [`sosfilt`] over `out` in place from the states `zi`, ticking `meter`.
 pub fn sosfilt_within_states(
@@ -112,36 +113,42 @@ pub fn sosfilt_within_states(
     sosfilt_metered(sos, out, zi, meter)
 }
 
+/// The sections three at a time (their states in registers, their chains
+/// overlapping), each group over one cache-sized chunk before the next
+/// group, the states carried from chunk to chunk: one pass over memory
+/// for any number of sections, with each section's arithmetic in the same
+/// order as section-by-section filtering.
 fn sosfilt_metered(
     sos: &[Section],
     out: &mut [f64],
     zi: Option<&[[f64; 2]]>,
     meter: &mut Meter,
 ) -> Result<(), DspError> {
-    let mut start = 0;
-    while start < sos.len() {
-        let take = (sos.len() - start).min(3);
-        let secs = &sos[start..start + take];
-        let z = |s: usize| zi.map_or([0.0, 0.0], |z| z[start + s]);
-        match take {
-            3 => sweep::<3>(secs, [z(0), z(1), z(2)], out, meter)?,
-            2 => sweep::<2>(secs, [z(0), z(1)], out, meter)?,
-            _ => sweep::<1>(secs, [z(0)], out, meter)?,
+    let mut states: Vec<[f64; 2]> = (0..sos.len())
+        .map(|k| zi.map_or([0.0, 0.0], |z| z[k]))
+        .collect();
+    for chunk in out.chunks_mut(SWEEP_CHUNK) {
+        meter.tick((chunk.len() * sos.len()) as u64)?;
+        let mut start = 0;
+        while start < sos.len() {
+            let take = (sos.len() - start).min(3);
+            let secs = &sos[start..start + take];
+            let st = &mut states[start..start + take];
+            match take {
+                3 => sweep::<3>(secs, st, chunk),
+                2 => sweep::<2>(secs, st, chunk),
+                _ => sweep::<1>(secs, st, chunk),
+            }
+            start += take;
         }
-        start += take;
     }
     Ok(())
 }
 
-/// One sweep of `S` sections in cascade over `data`, in place, a chunk of
-/// samples between two ticks of the meter.
+/// `S` sections in cascade over `data`, in place, from the states `st`
+/// (left there for the next chunk).
 #[inline(always)]
-fn sweep<const S: usize>(
-    secs: &[Section],
-    zi: [[f64; 2]; S],
-    data: &mut [f64],
-    meter: &mut Meter,
-) -> Result<(), DspError> {
+fn sweep<const S: usize>(secs: &[Section], st: &mut [[f64; 2]], data: &mut [f64]) {
     let mut b = [[0.0; 3]; S];
     let mut a = [[0.0; 2]; S];
     let mut z1 = [0.0; S];
@@ -149,23 +156,22 @@ fn sweep<const S: usize>(
     for k in 0..S {
         b[k] = secs[k].b;
         a[k] = [secs[k].a[1], secs[k].a[2]];
-        z1[k] = zi[k][0];
-        z2[k] = zi[k][1];
+        z1[k] = st[k][0];
+        z2[k] = st[k][1];
     }
-    for chunk in data.chunks_mut(SWEEP_CHUNK) {
-        meter.tick((chunk.len() * S) as u64)?;
-        for v in chunk.iter_mut() {
-            let mut x = *v;
-            for k in 0..S {
-                let y = b[k][0] * x + z1[k];
-                z1[k] = b[k][1] * x - a[k][0] * y + z2[k];
-                z2[k] = b[k][2] * x - a[k][1] * y;
-                x = y;
-            }
-            *v = x;
+    for v in data.iter_mut() {
+        let mut x = *v;
+        for k in 0..S {
+            let y = b[k][0] * x + z1[k];
+            z1[k] = b[k][1] * x - a[k][0] * y + z2[k];
+            z2[k] = b[k][2] * x - a[k][1] * y;
+            x = y;
         }
+        *v = x;
     }
-    Ok(())
+    for k in 0..S {
+        st[k] = [z1[k], z2[k]];
+    }
 }
 
 /// The section states in steady state for a unit step, as
