@@ -95,18 +95,24 @@ pub fn load(user_dirs: &[PathBuf]) -> Result<Vec<MacroDef>, MacroError> {
     }
     macros::add_builtins(&mut found)?;
     // A classic macro's text is not translated yet: its signature (the
-    // variables it may create) comes from its lines.
-    let mut raw: Vec<_> = found.iter().map(classic::raw_signature_of_def).collect();
-    for (_, _, file, wanted) in &classic {
-        for &(i, at) in wanted {
-            raw[at] = classic::raw_signature_of_macro(&file.macros[i]);
+    // variables it may create) comes from its lines. The signatures serve
+    // only that translation: without classic macros (every start with the
+    // built-ins alone) scanning every macro's text for them was 16 % of a
+    // watson run's instructions, for nothing.
+    if !classic.is_empty() {
+        let mut raw: Vec<_> = found.iter().map(classic::raw_signature_of_def).collect();
+        for (_, _, file, wanted) in &classic {
+            for &(i, at) in wanted {
+                raw[at] = classic::raw_signature_of_macro(&file.macros[i]);
+            }
         }
-    }
-    let known = classic::close_signatures(raw);
-    for (label, text, file, wanted) in classic {
-        for (i, at) in wanted {
-            found[at].text = classic::macro_runtime_text(&file.macros[i], &label, &text, &known)
-                .map_err(|e| MacroError::Translation(strip_error(e.rendered)))?;
+        let known = classic::close_signatures(raw);
+        for (label, text, file, wanted) in classic {
+            for (i, at) in wanted {
+                found[at].text =
+                    classic::macro_runtime_text(&file.macros[i], &label, &text, &known)
+                        .map_err(|e| MacroError::Translation(strip_error(e.rendered)))?;
+            }
         }
     }
     macros::check_names_are_not_variables(&found)?;
