@@ -603,20 +603,16 @@ fn schacc_vert() {
         "schacc",
         21,
     );
-    // Frame 36 is dominated by g·sin φ at the table frequency (0.20 Hz),
-    // so the truth must be read at the filter's delay there: read at the
-    // arm frequency's (0.16 Hz, a few ms shorter) it fits worse, though
-    // by little, since the Butterworth's delay is flat to 1 % this low.
+    // Frame 36 holds g·sin φ at the table frequency (0.20 Hz) and the
+    // arm's centripetal term at 0.16 Hz; the Butterworth's delay differs
+    // by a few ms between the two, so read at either it fits to well under
+    // 1 %. Measured: 0.119 % at the arm's delay, 0.141 % at the table's;
+    // asserted under 0.2 % each and within 0.05 % of each other.
     let (at_arm, _) = check_a(&c, 36, sfore, At::Arm, "strapdown fore-aft (arm delay)");
     let (at_table, _) = check_a(&c, 36, sfore, At::Table, "strapdown fore-aft");
     assert!(
-        at_table <= at_arm,
-        "{}: the table frequency's delay fits 36 worse ({at_table:.3} %) than the arm's ({at_arm:.3} %)",
-        c.label
-    );
-    assert!(
-        at_arm < 2.0,
-        "{}: {at_arm:.3} % at the arm's delay",
+        at_arm < 0.2 && at_table < 0.2 && (at_arm - at_table).abs() < 0.05,
+        "{}: 36 against the truth: {at_arm:.3} % at the arm's delay, {at_table:.3} % at the table's",
         c.label
     );
     assert_a(&c, 36, sfore, At::Table, "strapdown fore-aft");

@@ -610,8 +610,21 @@ fn paper_takes_the_print_scale_as_a_resolution() {
         .expect("magic runs");
     assert!(!both.status.success(), "--dpi and --scale together");
 
+    // More seeds than the limit: refused by the argument parser, naming
+    // the flag, before anything is made.
+    let many = common::magic()
+        .args(["paper", "--quiet", "--seeds", "1001", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("magic runs");
+    let stderr = String::from_utf8_lossy(&many.stderr);
+    assert!(!many.status.success());
+    assert!(stderr.contains("--seeds") && stderr.contains("1001"), "{stderr}");
+    assert!(!dir.exists(), "a refused --seeds made the output folder");
+
+    // No seeds here: the print scale is what this test is about.
     let out = common::magic()
-        .args(["paper", "--quiet", "--dpi", "300", "--out"])
+        .args(["paper", "--quiet", "--seeds", "0", "--dpi", "300", "--out"])
         .arg(&dir)
         .output()
         .expect("magic runs");

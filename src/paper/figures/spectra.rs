@@ -10,8 +10,14 @@ pub const WELCH_OVERLAP: usize = 512;
 
 /// The figures' PSD of a frame: Welch-averaged Hann segments.
 pub fn spectrum_of(t: &TrialResult, n: i64) -> Result<Spectrum, String> {
+    // The mean removed first: its power sits at 0 Hz, but the Hann window
+    // leaks it into the lowest bins, where it drew a spike that is no
+    // motion (a channel's offset, g in a vertical).
+    let v = t.frame(n);
+    let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let centred: Vec<f64> = v.iter().map(|x| x - mean).collect();
     welch_spectrum(
-        t.frame(n),
+        &centred,
         1.0 / SAMPLE_HZ,
         Window::Hann,
         WELCH_SEGMENT,
