@@ -83,9 +83,9 @@ fn imu_complementary_filter_matches_accs_pitch() {
     let rms = get("pitch_rms_error_deg");
     let lag = get("lag_s");
     eprintln!("lag {lag} s, r {}, rms {rms} deg", get("r"));
-    // README claims 0.43°: asserted at that plus 0.05° (a changed noise
-    // stream moves it by a few hundredths), not at 0.6°.
-    assert!(rms < 0.48, "pitch error {rms}° RMS (README: 0.43°)");
+    // Measured 0.442° (README: 0.44°); asserted at that plus 0.04° (a
+    // changed noise stream moves it by a few hundredths), not at 0.6°.
+    assert!(rms < 0.48, "pitch error {rms}° RMS (measured 0.442°)");
     // The lag is the clock offset (1000 + 0.4 s) less what frame 6 carries:
     // accs labels point p at (p − 1)/3 s, truth's own clock, and the data
     // system's 1 Hz 6-pole Butterworth delays phi by its phase delay at the

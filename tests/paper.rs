@@ -619,7 +619,10 @@ fn paper_takes_the_print_scale_as_a_resolution() {
         .expect("magic runs");
     let stderr = String::from_utf8_lossy(&many.stderr);
     assert!(!many.status.success());
-    assert!(stderr.contains("--seeds") && stderr.contains("1001"), "{stderr}");
+    assert!(
+        stderr.contains("--seeds") && stderr.contains("1001"),
+        "{stderr}"
+    );
     assert!(!dir.exists(), "a refused --seeds made the output folder");
 
     // No seeds here: the print scale is what this test is about.
