@@ -402,7 +402,12 @@ fn the_module_graph_has_no_cycle() {
 /// from its own floor or below (within a floor, the graph has no cycle).
 const FLOORS: &[&[&str]] = &[
     &["src/main.rs", "src/lib.rs", "src/cli/", "src/fuzzing"],
-    &["src/batch/", "src/sweep/", "src/paper/"],
+    &[
+        "src/batch/",
+        "src/sweep/",
+        "src/paper/",
+        "src/characterise/",
+    ],
     &["src/macro_sources.rs"],
     &["src/classic/"],
     &["src/script/"],

@@ -142,14 +142,18 @@ pub fn measure(
     };
     let (px, _) = phasor(&fit_x, h);
     let (pr, sr) = phasor(&fit_r, h);
+    // The encoders' error on the input (φ's fundamental, h times over at
+    // the h-th harmonic) adds to the reading's.
+    let rel = h as f64 * model.table_angle().relative_error;
     if px.norm() >= MIN_SNR * sr && px.norm() > 0.0 {
+        let gain = pr / px;
         out.bode = Some(BodeMeasure {
             trial: rec.name.clone(),
             table: rec.table,
             freq_hz: h as f64 * f,
             harmonic: h,
-            gain: pr / px,
-            sigma: sr / px.norm(),
+            gain,
+            sigma: ((sr / px.norm()).powi(2) + (rel * gain.norm()).powi(2)).sqrt(),
             input_amplitude: px.norm(),
         });
         return Ok(out);
@@ -216,7 +220,9 @@ pub fn measure(
             freq_hz: f,
             direction: dir,
             gain: pr1 / pe,
-            sigma: sr1 / pe.norm(),
+            sigma: ((sr1 / pe.norm()).powi(2)
+                + (model.table_angle().relative_error * (pr1 / pe).norm()).powi(2))
+            .sqrt(),
         });
     }
     Ok(out)

@@ -410,13 +410,8 @@ fn channel_sheet(
         }
         fit = Some(f);
     }
-    if let Some((m, s, dir)) = uncertainty::misalignment(&pickups) {
-        quantities.push(q(
-            "misalignment_deg",
-            (m, s),
-            "deg",
-            &format!("in-phase pickup of the table's {dir} input at ≤ 0.25 Hz"),
-        ));
+    if let Some((m, s, how)) = uncertainty::misalignment(&pickups) {
+        quantities.push(q("misalignment_deg", (m, s), "deg", &how));
     }
     let offsets: Vec<estimate::OffsetMeasure> =
         ms.iter().filter_map(|m| m.offset.clone()).collect();

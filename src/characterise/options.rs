@@ -42,6 +42,8 @@ pub struct CharacteriseOptions {
     pub jobs: usize,
     /// First seed of the planned trials.
     pub seed: u64,
+    /// Sizes of the planned programme in place of quick/full (tests).
+    pub programme: Option<super::plan::Programme>,
     pub budget: crate::budget::Budget,
 }
 

@@ -54,6 +54,8 @@ pub struct Recording {
     pub theta_deg: f64,
     /// phi.mg2 decoded, degrees, at the 3 Hz instants.
     pub phi_deg: Vec<f64>,
+    /// One count of phi.mg2, degrees.
+    pub phi_lsb_deg: f64,
     /// Each channel of the sensor file, by name.
     pub channels: BTreeMap<String, Series>,
 }
@@ -183,6 +185,7 @@ impl Recording {
             ))
         };
         let (phi_deg, _) = decode("phi.mg2")?;
+        let phi_lsb_deg = calibration("phi.mg2")?.0.units_per_count.abs();
         let (theta, _) = decode("roti.mg2")?;
         if phi_deg.len() < 16 || theta.len() != phi_deg.len() {
             return Err(format!(
@@ -264,6 +267,7 @@ impl Recording {
             data_system,
             theta_deg,
             phi_deg,
+            phi_lsb_deg,
             channels,
         })
     }

@@ -31,6 +31,9 @@ pub struct TableAngle {
     pub c0: f64,
     pub cos: Vec<f64>,
     pub sin: Vec<f64>,
+    /// The fundamental's relative standard error (encoder noise and
+    /// rounding): it enters every gain measured on the trial.
+    pub relative_error: f64,
 }
 
 impl TableAngle {
@@ -62,6 +65,7 @@ impl TableAngle {
                 c0: mean.to_radians(),
                 cos: vec![],
                 sin: vec![],
+                relative_error: 0.0,
             });
         }
         let w = TAU * rec.table_hz;
@@ -92,11 +96,21 @@ impl TableAngle {
         })?;
         let cos = (0..TABLE_HARMONICS).map(|k| fit.coef[1 + 2 * k]).collect();
         let sin = (0..TABLE_HARMONICS).map(|k| fit.coef[2 + 2 * k]).collect();
+        let amp = fit.coef[1].hypot(fit.coef[2]);
+        // The residual's white error, and the rounding of phi.mg2: a slow
+        // sine rounded to counts is not white noise, and across seeds the
+        // fitted amplitude scatters by 5e-5 to 1e-4 of itself (10 seeds at
+        // 0.05 and 0.8 Hz, 20°, 0.0216° counts) where the residual says
+        // 1.2e-5: taken as 0.1 count over the amplitude.
+        let white = ((fit.cov[1][1] + fit.cov[2][2]) / 2.0).sqrt() / amp;
+        let rounding = 0.1 * rec.phi_lsb_deg.to_radians() / amp;
+        let relative_error = white.hypot(rounding);
         Ok(TableAngle {
             freq_hz: rec.table_hz,
             c0: fit.coef[0],
             cos,
             sin,
+            relative_error,
         })
     }
 }

@@ -179,30 +179,67 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
     })
 }
 
-/// The misalignment toward the excited direction: the pickup's in-phase
+/// The misalignment: for each excited direction, the pickup's in-phase
 /// part at low frequency (≤ 0.25 Hz, where a lag turns it little), a
-/// weighted mean, as an angle in degrees.
+/// weighted mean, as a tilt toward it; the angle between the true and the
+/// nominal axis is the root sum square of the tilts (each table sees one).
 pub fn misalignment(pickups: &[PickupMeasure]) -> Option<(f64, f64, String)> {
     let low: Vec<&PickupMeasure> = pickups.iter().filter(|p| p.freq_hz <= 0.25).collect();
-    let first = low.first()?;
-    let same: Vec<&&PickupMeasure> = low
-        .iter()
-        .filter(|p| (p.direction - first.direction).norm() < 1e-6)
-        .collect();
-    let (mut sw, mut swx) = (0.0, 0.0);
-    for p in &same {
-        let w = 1.0 / (p.sigma * p.sigma);
-        sw += w;
-        swx += w * p.gain.re;
+    let mut dirs: Vec<nalgebra::Vector3<f64>> = Vec::new();
+    for p in &low {
+        if !dirs.iter().any(|d| (d - p.direction).norm() < 1e-6) {
+            dirs.push(p.direction);
+        }
     }
-    let s = (swx / sw).clamp(-1.0, 1.0);
-    let m = s.asin();
-    let sigma = (1.0 / sw).sqrt() / m.cos();
-    Some((
-        m.to_degrees(),
-        sigma.to_degrees(),
-        direction_name(&first.direction),
-    ))
+    dirs.sort_by(|a, b| direction_name(a).cmp(&direction_name(b)));
+    let mut tilts = Vec::new();
+    for d in &dirs {
+        let (mut sw, mut swx) = (0.0, 0.0);
+        for p in low.iter().filter(|p| (p.direction - d).norm() < 1e-6) {
+            let w = 1.0 / (p.sigma * p.sigma);
+            sw += w;
+            swx += w * p.gain.re;
+        }
+        let m = (swx / sw).clamp(-1.0, 1.0).asin();
+        tilts.push((m, (1.0 / sw).sqrt() / m.cos(), direction_name(d)));
+    }
+    if tilts.is_empty() {
+        return None;
+    }
+    let total = tilts.iter().map(|t| t.0 * t.0).sum::<f64>().sqrt();
+    let sigma = if total > 0.0 {
+        tilts
+            .iter()
+            .map(|t| (t.0 * t.1).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / total
+    } else {
+        tilts.iter().map(|t| t.1).fold(0.0, f64::max)
+    };
+    let parts: Vec<String> = tilts
+        .iter()
+        .map(|t| {
+            format!(
+                "toward {} {:.4} ± {:.4} deg",
+                t.2,
+                t.0.to_degrees(),
+                t.1.to_degrees()
+            )
+        })
+        .collect();
+    let how = if tilts.len() == 1 {
+        format!(
+            "in-phase pickup of the table's input at ≤ 0.25 Hz: tilt {}",
+            parts[0]
+        )
+    } else {
+        format!(
+            "in-phase pickups at ≤ 0.25 Hz, root sum square of the tilts {}",
+            parts.join(", ")
+        )
+    };
+    Some((total.to_degrees(), sigma.to_degrees(), how))
 }
 
 /// "right", "−forward" or the vector.

@@ -55,6 +55,7 @@ pub fn characterise(args: CharacteriseArgs) -> CliResult {
         quick: args.quick,
         jobs: args.jobs,
         seed: args.seed,
+        programme: None,
         budget: crate::budget::Budget::unlimited()
             .with_max_bytes(args.max_memory.saturating_mul(1 << 20)),
     };
