@@ -100,11 +100,13 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
     // (a resonance near or inside the band, where that series diverges):
     // ω·cot(−phase), exactly linear in w for a second-order lag
     // (ω0²/2ζ − w/2ζ) and constant for a first-order one, delay 1/c0.
+    // A lag counts when it stands 3σ clear of noise (a weakly excited
+    // channel's phase can scatter past 20°).
     let max_lag = points
         .iter()
-        .map(|p| p.gain.arg().abs())
+        .map(|p| p.gain.arg().abs() - 3.0 * p.sigma / p.gain.norm())
         .fold(0.0, f64::max);
-    let delay_s = if max_lag > 20f64.to_radians() {
+    let cot = if max_lag > 20f64.to_radians() {
         let pts: Vec<&BodeMeasure> = points
             .iter()
             .filter(|p| p.gain.arg().abs() < 150f64.to_radians())
@@ -125,15 +127,16 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
                 sp * sp * p.gain.norm() / (TAU * p.freq_hz * p.sigma)
             })
             .collect();
-        let cf = weighted_lsq(&cols, &y, Some(&wy)).ok_or("the phase points cannot be fitted")?;
-        let c0 = cf.coef[0];
-        if c0 <= 0.0 {
-            return Err("the phase fit gives no lag at zero frequency".into());
-        }
-        (1.0 / c0, cf.cov[0][0].sqrt() / (c0 * c0))
+        weighted_lsq(&cols, &y, Some(&wy))
+            .filter(|cf| cf.coef[0] > 0.0)
+            .map(|cf| {
+                let c0 = cf.coef[0];
+                (1.0 / c0, cf.cov[0][0].sqrt() / (c0 * c0))
+            })
     } else {
-        (dfit.coef[0], dfit.cov[0][0].sqrt())
+        None
     };
+    let delay_s = cot.unwrap_or((dfit.coef[0], dfit.cov[0][0].sqrt()));
     // Half power: c1 w + c2 w² = c0 at the smallest w > 0.
     let c1 = fit.coef[1];
     let c2 = if deg >= 2 { fit.coef[2] } else { 0.0 };
@@ -154,7 +157,11 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
         None
     };
     let w_max = w.iter().copied().fold(0.0, f64::max);
+    // Only when a measured point has fallen well below the static gain: a
+    // flat channel's curvature is noise, not a roll-off.
+    let fell = points.iter().any(|p| p.gain.norm() < 0.85 * gain.0);
     let bandwidth_hz = root
+        .filter(|_| fell)
         .filter(|r| r.is_finite() && *r <= 1.5625 * w_max)
         .map(|wb| {
             // Implicit function: F = c1 w + c2 w² − c0; dw = −∇_c F · dc / F_w.
