@@ -40,6 +40,9 @@ use reference::RigModel;
 use std::f64::consts::TAU;
 use std::path::Path;
 
+/// A planned trial simulated: as read, and as it will be written.
+type Simulated = (Recording, (String, crate::rig::Trial));
+
 /// One channel's results.
 #[derive(Debug, Clone)]
 pub struct ChannelSheet {
@@ -157,18 +160,17 @@ pub fn run(options: &CharacteriseOptions) -> Result<Characterisation, Characteri
         for p in &planned {
             p.spec.validate()?;
         }
-        let done: Vec<Result<(Recording, (String, crate::rig::Trial)), CharacteriseError>> = pool
-            .install(|| {
-                planned
-                    .par_iter()
-                    .map(|p| {
-                        budget.check_time()?;
-                        let trial = crate::rig::engine::run_within(&p.spec, &budget)?;
-                        let rec = Recording::from_trial(&p.name, &trial, &nominal)?;
-                        Ok((rec, (p.name.clone(), trial)))
-                    })
-                    .collect()
-            });
+        let done: Vec<Result<Simulated, CharacteriseError>> = pool.install(|| {
+            planned
+                .par_iter()
+                .map(|p| {
+                    budget.check_time()?;
+                    let trial = crate::rig::engine::run_within(&p.spec, &budget)?;
+                    let rec = Recording::from_trial(&p.name, &trial, &nominal)?;
+                    Ok((rec, (p.name.clone(), trial)))
+                })
+                .collect()
+        });
         let mut recs = Vec::new();
         let mut trials = Vec::new();
         for d in done {

@@ -83,7 +83,7 @@ impl TableAngle {
                 for step in 0..total {
                     let t = (step as f64 - preroll as f64) / ds.internal_hz;
                     let y = filter.step((k as f64 * w * t + phase).cos());
-                    if step >= preroll && (step - preroll) % substeps == 0 {
+                    if step >= preroll && (step - preroll).is_multiple_of(substeps) {
                         col.push(y);
                     }
                 }
@@ -250,7 +250,7 @@ pub fn expected(
     for step in 0..total {
         let t = series.start_s + (step as f64 - preroll as f64) / ds.internal_hz;
         let y = filter.step(value(&model.state(t)));
-        if step >= preroll && (step - preroll) % substeps == 0 {
+        if step >= preroll && (step - preroll).is_multiple_of(substeps) {
             out.push(y);
         }
     }

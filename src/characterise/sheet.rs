@@ -11,6 +11,9 @@ use std::f64::consts::TAU;
 use std::fmt::Write;
 use std::path::Path;
 
+/// A figure: its file name and PNG bytes.
+pub type Png = (String, Vec<u8>);
+
 pub const CSV_HEADER: &str = "channel,quantity,estimate,std_error,unit,method";
 
 fn csv_field(s: &str) -> String {
@@ -46,7 +49,7 @@ pub fn csv(result: &Characterisation) -> String {
 
 /// A number with its error to the error's two significant digits.
 pub fn pm(value: f64, err: f64) -> String {
-    if !(err > 0.0) || !err.is_finite() {
+    if err.is_nan() || err <= 0.0 || !err.is_finite() {
         return format!("{value:.6}");
     }
     let digits = (1 - err.log10().floor() as i32).clamp(0, 12) as usize;
@@ -126,9 +129,7 @@ fn md_cell(s: &str) -> String {
 }
 
 /// calibration.md and the figures (file name, PNG bytes).
-pub fn markdown(
-    result: &Characterisation,
-) -> Result<(String, Vec<(String, Vec<u8>)>), CharacteriseError> {
+pub fn markdown(result: &Characterisation) -> Result<(String, Vec<Png>), CharacteriseError> {
     let mut md = String::new();
     let mut figures = Vec::new();
     let _ = writeln!(md, "# Calibration sheet: {}\n", result.sensor);

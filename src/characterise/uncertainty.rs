@@ -198,7 +198,7 @@ pub fn misalignment(pickups: &[PickupMeasure]) -> Option<(f64, f64, String)> {
             dirs.push(p.direction);
         }
     }
-    dirs.sort_by(|a, b| direction_name(a).cmp(&direction_name(b)));
+    dirs.sort_by_key(direction_name);
     let mut tilts = Vec::new();
     for d in &dirs {
         let (mut sw, mut swx) = (0.0, 0.0);
