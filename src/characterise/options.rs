@@ -43,7 +43,7 @@ pub struct CharacteriseOptions {
     /// First seed of the planned trials.
     pub seed: u64,
     /// Sizes of the planned programme in place of quick/full (tests).
-    pub programme: Option<super::plan::Programme>,
+    pub programme: Option<Programme>,
     pub budget: crate::budget::Budget,
 }
 
@@ -68,4 +68,34 @@ pub enum CharacteriseError {
     Plot(String),
     #[error("cannot start the worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
+}
+
+/// The planned programme's sizes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Programme {
+    pub static_s: f64,
+    pub sweep_hz: Vec<f64>,
+    /// Samples at 3 Hz per sweep trial.
+    pub sweep_points: usize,
+    pub amplitude_deg: f64,
+}
+
+impl Programme {
+    pub fn quick() -> Self {
+        Programme {
+            static_s: 2400.0,
+            sweep_hz: vec![0.05, 0.11, 0.21, 0.31, 0.5, 0.8],
+            sweep_points: 600,
+            amplitude_deg: 20.0,
+        }
+    }
+
+    pub fn full() -> Self {
+        Programme {
+            static_s: 14_400.0,
+            sweep_hz: vec![0.02, 0.05, 0.11, 0.21, 0.31, 0.5, 0.8, 1.2],
+            sweep_points: 2048,
+            amplitude_deg: 20.0,
+        }
+    }
 }

@@ -4,38 +4,9 @@
 //! among them), on each table asked for, with the arm still; each trial
 //! its own seed, so records are independent (the bias's scatter needs it).
 
+pub use super::options::Programme;
 use super::options::{CharacteriseOptions, TableChoice};
 use crate::rig::{SensorDef, SensorTrialSpec, TableKind};
-
-/// The planned programme's sizes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Programme {
-    pub static_s: f64,
-    pub sweep_hz: Vec<f64>,
-    /// Samples at 3 Hz per sweep trial.
-    pub sweep_points: usize,
-    pub amplitude_deg: f64,
-}
-
-impl Programme {
-    pub fn quick() -> Self {
-        Programme {
-            static_s: 2400.0,
-            sweep_hz: vec![0.05, 0.11, 0.21, 0.31, 0.5, 0.8],
-            sweep_points: 600,
-            amplitude_deg: 20.0,
-        }
-    }
-
-    pub fn full() -> Self {
-        Programme {
-            static_s: 14_400.0,
-            sweep_hz: vec![0.02, 0.05, 0.11, 0.21, 0.31, 0.5, 0.8, 1.2],
-            sweep_points: 2048,
-            amplitude_deg: 20.0,
-        }
-    }
-}
 
 /// One planned trial: its folder name and spec.
 #[derive(Debug, Clone)]
