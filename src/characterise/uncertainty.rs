@@ -100,11 +100,13 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
     // (a resonance near or inside the band, where that series diverges):
     // ω·cot(−phase), exactly linear in w for a second-order lag
     // (ω0²/2ζ − w/2ζ) and constant for a first-order one, delay 1/c0.
+    // A lag counts when it stands 3σ clear of noise (a weakly excited
+    // channel's phase can scatter past 20°).
     let max_lag = points
         .iter()
-        .map(|p| p.gain.arg().abs())
+        .map(|p| p.gain.arg().abs() - 3.0 * p.sigma / p.gain.norm())
         .fold(0.0, f64::max);
-    let delay_s = if max_lag > 20f64.to_radians() {
+    let cot = if max_lag > 20f64.to_radians() {
         let pts: Vec<&BodeMeasure> = points
             .iter()
             .filter(|p| p.gain.arg().abs() < 150f64.to_radians())
@@ -125,15 +127,16 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
                 sp * sp * p.gain.norm() / (TAU * p.freq_hz * p.sigma)
             })
             .collect();
-        let cf = weighted_lsq(&cols, &y, Some(&wy)).ok_or("the phase points cannot be fitted")?;
-        let c0 = cf.coef[0];
-        if c0 <= 0.0 {
-            return Err("the phase fit gives no lag at zero frequency".into());
-        }
-        (1.0 / c0, cf.cov[0][0].sqrt() / (c0 * c0))
+        weighted_lsq(&cols, &y, Some(&wy))
+            .filter(|cf| cf.coef[0] > 0.0)
+            .map(|cf| {
+                let c0 = cf.coef[0];
+                (1.0 / c0, cf.cov[0][0].sqrt() / (c0 * c0))
+            })
     } else {
-        (dfit.coef[0], dfit.cov[0][0].sqrt())
+        None
     };
+    let delay_s = cot.unwrap_or((dfit.coef[0], dfit.cov[0][0].sqrt()));
     // Half power: c1 w + c2 w² = c0 at the smallest w > 0.
     let c1 = fit.coef[1];
     let c2 = if deg >= 2 { fit.coef[2] } else { 0.0 };
@@ -154,7 +157,11 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
         None
     };
     let w_max = w.iter().copied().fold(0.0, f64::max);
+    // Only when a measured point has fallen well below the static gain: a
+    // flat channel's curvature is noise, not a roll-off.
+    let fell = points.iter().any(|p| p.gain.norm() < 0.85 * gain.0);
     let bandwidth_hz = root
+        .filter(|_| fell)
         .filter(|r| r.is_finite() && *r <= 1.5625 * w_max)
         .map(|wb| {
             // Implicit function: F = c1 w + c2 w² − c0; dw = −∇_c F · dc / F_w.
@@ -179,30 +186,67 @@ pub fn frequency_fit(points: &[BodeMeasure]) -> Result<FrequencyFit, String> {
     })
 }
 
-/// The misalignment toward the excited direction: the pickup's in-phase
+/// The misalignment: for each excited direction, the pickup's in-phase
 /// part at low frequency (≤ 0.25 Hz, where a lag turns it little), a
-/// weighted mean, as an angle in degrees.
+/// weighted mean, as a tilt toward it; the angle between the true and the
+/// nominal axis is the root sum square of the tilts (each table sees one).
 pub fn misalignment(pickups: &[PickupMeasure]) -> Option<(f64, f64, String)> {
     let low: Vec<&PickupMeasure> = pickups.iter().filter(|p| p.freq_hz <= 0.25).collect();
-    let first = low.first()?;
-    let same: Vec<&&PickupMeasure> = low
-        .iter()
-        .filter(|p| (p.direction - first.direction).norm() < 1e-6)
-        .collect();
-    let (mut sw, mut swx) = (0.0, 0.0);
-    for p in &same {
-        let w = 1.0 / (p.sigma * p.sigma);
-        sw += w;
-        swx += w * p.gain.re;
+    let mut dirs: Vec<nalgebra::Vector3<f64>> = Vec::new();
+    for p in &low {
+        if !dirs.iter().any(|d| (d - p.direction).norm() < 1e-6) {
+            dirs.push(p.direction);
+        }
     }
-    let s = (swx / sw).clamp(-1.0, 1.0);
-    let m = s.asin();
-    let sigma = (1.0 / sw).sqrt() / m.cos();
-    Some((
-        m.to_degrees(),
-        sigma.to_degrees(),
-        direction_name(&first.direction),
-    ))
+    dirs.sort_by_key(direction_name);
+    let mut tilts = Vec::new();
+    for d in &dirs {
+        let (mut sw, mut swx) = (0.0, 0.0);
+        for p in low.iter().filter(|p| (p.direction - d).norm() < 1e-6) {
+            let w = 1.0 / (p.sigma * p.sigma);
+            sw += w;
+            swx += w * p.gain.re;
+        }
+        let m = (swx / sw).clamp(-1.0, 1.0).asin();
+        tilts.push((m, (1.0 / sw).sqrt() / m.cos(), direction_name(d)));
+    }
+    if tilts.is_empty() {
+        return None;
+    }
+    let total = tilts.iter().map(|t| t.0 * t.0).sum::<f64>().sqrt();
+    let sigma = if total > 0.0 {
+        tilts
+            .iter()
+            .map(|t| (t.0 * t.1).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / total
+    } else {
+        tilts.iter().map(|t| t.1).fold(0.0, f64::max)
+    };
+    let parts: Vec<String> = tilts
+        .iter()
+        .map(|t| {
+            format!(
+                "toward {} {:.4} ± {:.4} deg",
+                t.2,
+                t.0.to_degrees(),
+                t.1.to_degrees()
+            )
+        })
+        .collect();
+    let how = if tilts.len() == 1 {
+        format!(
+            "in-phase pickup of the table's input at ≤ 0.25 Hz: tilt {}",
+            parts[0]
+        )
+    } else {
+        format!(
+            "in-phase pickups at ≤ 0.25 Hz, root sum square of the tilts {}",
+            parts.join(", ")
+        )
+    };
+    Some((total.to_degrees(), sigma.to_degrees(), how))
 }
 
 /// "right", "−forward" or the vector.
