@@ -1006,7 +1006,10 @@ mod tests {
             // (a failure seen early may stop the writer before all of them).
             let mut before = Vec::new();
             write_blocks(&mut before, bad, false, &block_text).unwrap();
-            assert!(before.starts_with(&out) && (out.is_empty() || out.ends_with(b"\n")), "{bad}");
+            assert!(
+                before.starts_with(&out) && (out.is_empty() || out.ends_with(b"\n")),
+                "{bad}"
+            );
         }
     }
 
