@@ -231,6 +231,6 @@ fn every_documented_example_runs_on_the_trial_it_names() {
     assert_eq!(ran_sh, 5, "sh blocks run");
     assert_eq!(examples.len(), 10);
     // Each ignored block is a decision: a new one changes this count.
-    assert_eq!(ignored.len(), 16, "{ignored:?}");
+    assert_eq!(ignored.len(), 18, "{ignored:?}");
     let _ = std::fs::remove_dir_all(&scratch);
 }
