@@ -343,7 +343,9 @@ def display_column(values):
 
 def write_dump(path, f, num):
     points = np.arange(5, num + 1)
-    x_first, step = 5 / 3.0, (num / 3.0 - 5 / 3.0) / (num - 5)
+    # the trial clock: point p at (p - 1)/3 s, setto(4/3, (num-1)/3) as the
+    # sensor macros keep it (docs/porting-notes.md)
+    x_first, step = 4 / 3.0, ((num - 1) / 3.0 - 4 / 3.0) / (num - 5)
     x = x_first + (points - 5).astype(np.float64) * step
     columns = [[str(p) for p in points.tolist()], display_column(x)]
     for k in range(1, 41):
