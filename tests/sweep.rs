@@ -108,13 +108,17 @@ fn schaevitz_points_follow_eqs_12_and_13_and_the_memos_table_1() {
             k::SCHAEVITZ_INCLINOMETER_DECAY_PER_S,
             f,
         );
+        // Measured (fixed seeds, so the same every run): at most 6.8e-5 in
+        // gain and 2.8e-4 s in delay (0.05 Hz), the residue of the A/D
+        // noise, quantisation and the table's second harmonic
+        // (docs/sweep.md); bounds at about three and two times that.
         assert!(
-            (row["gain"] - gain).abs() <= 0.01,
+            (row["gain"] - gain).abs() <= 2e-4,
             "{f} Hz: gain {} against Eq. 12's {gain}",
             row["gain"]
         );
         assert!(
-            (row["delay_s"] - delay).abs() <= 0.02,
+            (row["delay_s"] - delay).abs() <= 6e-4,
             "{f} Hz: delay {} s against Eq. 13's {delay} s",
             row["delay_s"]
         );
@@ -161,11 +165,10 @@ fn humphrey_gain_rises_toward_its_resonance_and_its_trials_equal_simulate() {
         // Eq. 12 with damping RATIO 0.3: ζ = 0.3 ω0.
         let zeta = k::HUMPHREY_INCLINOMETER_DAMPING_RATIO * 2.0 * PI * k::HUMPHREY_INCLINOMETER_HZ;
         let (gain, delay) = eqs_12_13(k::HUMPHREY_INCLINOMETER_HZ, zeta, p.freq_hz);
-        assert!((p.gain - gain).abs() <= 0.01, "{p:?} against {gain}");
-        assert!(
-            (p.delay_s - delay).abs() <= 0.005,
-            "{p:?} against {delay} s"
-        );
+        // Measured on these 1024-point trials: at most 1.1e-3 in gain (at
+        // 1.4 Hz, near Nyquist) and 9e-5 s in delay; bounds about three times.
+        assert!((p.gain - gain).abs() <= 3e-3, "{p:?} against {gain}");
+        assert!((p.delay_s - delay).abs() <= 3e-4, "{p:?} against {delay} s");
     }
     assert!((gains[0] - 1.0).abs() < 0.005, "{gains:?}");
     assert!(
