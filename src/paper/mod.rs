@@ -41,8 +41,9 @@ pub struct PaperOptions {
 /// count within one seed of its long-run share on the rows that are not
 /// unanimous, at about ten times one trial set's cost.
 pub const DEFAULT_SEEDS: u64 = 10;
-/// The most `--seeds` takes: seeds run one after another (one seed's
-/// thirteen trials held at a time), about a second of work each in release.
+/// The most `--seeds` takes: seeds run as many at a time as the pool has
+/// threads (their trials held until read), about a second of work each in
+/// release.
 pub const MAX_SEEDS: u64 = 1000;
 
 impl Default for PaperOptions {
@@ -608,31 +609,40 @@ pub fn generate_with_progress(
     // The same checks over seeds 1..=N, each trial set in its own folder
     // under the staging folder, removed once read (the report keeps the
     // numbers; the figures' trials stay under trials/).
-    // One seed at a time (its thirteen trials on the pool), so only one
-    // seed's frames are held.
+    // As many seeds at a time as the pool has threads, their trials on the
+    // pool together: one seed's thirteen trials leave a core idle behind
+    // its longest trial (the critical path), and only that many seeds'
+    // frames are held at once.
     let seeds_dir = out.join("seeds");
     let mut per_seed = Vec::new();
-    for s in 1..=options.seeds {
-        let dir = seeds_dir.join(format!("seed{s}"));
+    let seeds: Vec<u64> = (1..=options.seeds).collect();
+    for chunk in seeds.chunks(threads.max(1)) {
+        let jobs: Vec<(u64, TrialDef)> = chunk
+            .iter()
+            .flat_map(|&s| trials_for_seed(s).into_iter().map(move |d| (s, d)))
+            .collect();
         let results = parallel(
             &pool,
-            &trials_for_seed(s),
-            |d| run_trial(d, &dir),
+            &jobs,
+            |(s, d)| run_trial(d, &seeds_dir.join(format!("seed{s}"))),
             || step("checking claims over seeds"),
         );
-        let mut set = BTreeMap::new();
-        for r in results {
+        let mut sets: BTreeMap<u64, BTreeMap<_, _>> = BTreeMap::new();
+        for ((s, _), r) in jobs.iter().zip(results) {
             let r = r?;
-            set.insert(r.def.key, r);
+            sets.entry(*s).or_default().insert(r.def.key, r);
         }
-        let inc = incidental_fit::recover_table1(&set)
-            .map_err(|e| PaperError::Report(format!("seed {s}: {e}")))?;
-        per_seed.push(
-            checks::memo_checks(&set, &inc)
-                .map_err(|e| PaperError::Report(format!("seed {s}: {e}")))?,
-        );
-        std::fs::remove_dir_all(&dir)
-            .map_err(|e| PaperError::Report(format!("removing '{}': {e}", dir.display())))?;
+        for (s, set) in sets {
+            let inc = incidental_fit::recover_table1(&set)
+                .map_err(|e| PaperError::Report(format!("seed {s}: {e}")))?;
+            per_seed.push(
+                checks::memo_checks(&set, &inc)
+                    .map_err(|e| PaperError::Report(format!("seed {s}: {e}")))?,
+            );
+            let dir = seeds_dir.join(format!("seed{s}"));
+            std::fs::remove_dir_all(&dir)
+                .map_err(|e| PaperError::Report(format!("removing '{}': {e}", dir.display())))?;
+        }
     }
     if seeds_dir.exists() {
         std::fs::remove_dir_all(&seeds_dir)
