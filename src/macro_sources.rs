@@ -141,10 +141,9 @@ mod tests {
     fn a_user_macro_named_like_a_builtin_variable_is_refused() {
         let dir = std::env::temp_dir().join(format!("magic-macro-clash-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        // sandbox-ok: a unit test writing its own fixture.
-        std::fs::write(
-            dir.join("thetafr.rhai"),
-            "// macro thetafr\n// Clashes.\nlet q = 1;\n",
+        crate::io::atomic::write(
+            &dir.join("thetafr.rhai"),
+            "// macro thetafr\n// Clashes.\nlet q = 1;\n".as_bytes(),
         )
         .unwrap();
         let err = load(std::slice::from_ref(&dir)).unwrap_err();

@@ -552,12 +552,12 @@ mod tests {
         // allowed a fresh 64 function levels and this overflowed the stack.
         let dir = std::env::temp_dir().join(format!("script-mutual-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        // sandbox-ok: a unit test writing its own fixture.
-        std::fs::write(
-            dir.join("pingpong.rhai"),
+        crate::io::atomic::write(
+            &dir.join("pingpong.rhai"),
             "// macro pingpong n\n// recursion through a function\n\
              fn bounce(k, m) { if k > 0 { bounce(k - 1, m) } else { pingpong(m + 1) } }\n\
-             bounce(20, n);\n",
+             bounce(20, n);\n"
+                .as_bytes(),
         )
         .unwrap();
         let macro_dir = dir.clone();

@@ -174,10 +174,9 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("magic-trialmeta-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        // sandbox-ok: a unit test writing its own fixture.
-        std::fs::write(
-            dir.join("trial.toml"),
-            "format = \"magic-trial-1\"\n[spec]\nsensor = \"gyro\"\ntable = \"vert\"\narm_hz = 0.12\n",
+        crate::io::atomic::write(
+            &dir.join("trial.toml"),
+            "format = \"magic-trial-1\"\n[spec]\nsensor = \"gyro\"\ntable = \"vert\"\narm_hz = 0.12\n".as_bytes(),
         )
         .unwrap();
         let m = metadata(&dir);
