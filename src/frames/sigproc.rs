@@ -31,6 +31,28 @@ pub struct WelchInfo {
     pub total_power: f64,
 }
 
+impl WelchInfo {
+    /// The bin spacing, segment count, highest bin above 0 Hz and total
+    /// power of `w`'s first spectrum, each checked finite.
+    pub(super) fn of(command: &'static str, w: &dsp::welch::Welch) -> FrameResult<WelchInfo> {
+        let peak = (1..w.pxx.len())
+            .max_by(|&i, &j| w.pxx[i].total_cmp(&w.pxx[j]))
+            .unwrap_or(0);
+        let why = "the spectrum overflowed (values or rate too large)";
+        Ok(WelchInfo {
+            resolution_hz: finite_out(command, "resolution_hz", w.df, why)?,
+            segments: w.segments,
+            peak_hz: finite_out(command, "peak_hz", peak as f64 * w.df, why)?,
+            total_power: finite_out(
+                command,
+                "total_power",
+                w.pxx.iter().sum::<f64>() * w.df,
+                why,
+            )?,
+        })
+    }
+}
+
 pub(super) fn dsp_err(command: &'static str, e: DspError) -> FrameError {
     match e {
         DspError::Design(message) | DspError::Argument(message) => {
@@ -239,21 +261,7 @@ impl Workspace {
             &self.budget,
         )
         .map_err(|e| dsp_err(command, e))?;
-        let peak = (1..w.pxx.len())
-            .max_by(|&i, &j| w.pxx[i].total_cmp(&w.pxx[j]))
-            .unwrap_or(0);
-        let why = "the spectrum overflowed (values or rate too large)";
-        let info = WelchInfo {
-            resolution_hz: finite_out(command, "resolution_hz", w.df, why)?,
-            segments: w.segments,
-            peak_hz: finite_out(command, "peak_hz", peak as f64 * w.df, why)?,
-            total_power: finite_out(
-                command,
-                "total_power",
-                w.pxx.iter().sum::<f64>() * w.df,
-                why,
-            )?,
-        };
+        let info = WelchInfo::of(command, &w)?;
         self.put(command, dest, w.pxx, XAxis::hz(w.df))?;
         Ok(info)
     }

@@ -136,21 +136,8 @@ impl Workspace {
             o.clone()
         };
         let w = self.spectra_of(command, src, None, &o)?;
-        let peak = (1..w.pxx.len())
-            .max_by(|&i, &j| w.pxx[i].total_cmp(&w.pxx[j]))
-            .unwrap_or(0);
+        let info = WelchInfo::of(command, &w)?;
         let why = "the spectrum overflowed (values or rate too large)";
-        let info = WelchInfo {
-            resolution_hz: finite_out(command, "resolution_hz", w.df, why)?,
-            segments: w.segments,
-            peak_hz: finite_out(command, "peak_hz", peak as f64 * w.df, why)?,
-            total_power: finite_out(
-                command,
-                "total_power",
-                w.pxx.iter().sum::<f64>() * w.df,
-                why,
-            )?,
-        };
         self.put_all(command, &[(dest, w.pxx)], XAxis::hz(w.df), why)?;
         Ok(info)
     }
