@@ -257,3 +257,57 @@ fn macro_calibrations_recover_physical_units() {
     let err = rms_difference(&rate, &delayed(&truth_rate, delay));
     assert!(err < 0.05, "rate rms error {err} deg/s");
 }
+
+/// The programme's fields are declared once (`rig::spec::with_programme!`)
+/// for the three specs of the flow; the flow carries them unchanged and
+/// trial.toml's `[spec]` keeps its keys and their order.
+#[test]
+fn the_three_specs_share_one_programme_and_the_spec_table_keeps_its_keys() {
+    use magic::rig::engine::SensorTrialSpec;
+    use magic::rig::{RecordedSpec, SensorDef};
+    let mut spec = TrialSpec::new(SensorKind::Schinc, TableKind::Vert, 0.1, 0.2);
+    spec.amplitude_deg = 12.5;
+    spec.points = 600;
+    spec.seed = 7;
+    spec.noise_scale = 0.5;
+    let sensor = SensorTrialSpec::from_spec(&spec);
+    assert_eq!(sensor.programme(), spec.programme());
+    let recorded = RecordedSpec::from(&sensor);
+    assert_eq!(recorded.programme(), spec.programme());
+    let text = toml::to_string(&recorded).unwrap();
+    assert_eq!(
+        text,
+        "sensor = \"schinc\"\ntable = \"vert\"\narm_hz = 0.1\ntable_hz = 0.2\n\
+         amplitude_deg = 12.5\npoints = 600\nseed = 7\nnoise_scale = 0.5\n"
+    );
+    assert_eq!(toml::from_str::<RecordedSpec>(&text).unwrap(), recorded);
+
+    // A sensor file's and a static trial's keys follow the programme's.
+    let mut at_rest =
+        SensorTrialSpec::at_rest(SensorDef::memo(SensorKind::Schinc), TableKind::Vert, 60.0);
+    at_rest.sensor_file = Some("sensors/schinc.toml".into());
+    let text = toml::to_string(&RecordedSpec::from(&at_rest)).unwrap();
+    assert!(
+        text.ends_with(
+            "points = 180\nseed = 1\nnoise_scale = 1.0\n\
+             sensor_file = \"sensors/schinc.toml\"\nstatic = true\n"
+        ),
+        "{text}"
+    );
+
+    // One check for every spec: the same refusal, word for word.
+    let short = TrialSpec {
+        points: 8,
+        ..spec.clone()
+    };
+    let memo = short.validate().unwrap_err().to_string();
+    let file = SensorTrialSpec::from_spec(&short)
+        .validate()
+        .unwrap_err()
+        .to_string();
+    assert_eq!(memo, file);
+    assert!(
+        memo.contains("points = 8 must lie in 16..=1000000"),
+        "{memo}"
+    );
+}

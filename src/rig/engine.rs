@@ -14,7 +14,7 @@ use super::kinematics::{RigGeometry, SensorMotion, ShaftState};
 use super::record::*;
 use super::rotation::{attitude, body_to_lab};
 use super::sensor_file::{column, Mount, SensorDef};
-use super::spec::{SensorKind, TableKind, TrialSpec};
+use super::spec::{with_programme, SensorKind, TableKind, TrialSpec};
 use super::{RigError, Trial};
 use crate::budget::Budget;
 use crate::dsp::butterworth::LowPass;
@@ -30,24 +30,17 @@ pub const MAX_INTERNAL_HZ: f64 = 30_000.0;
 /// Random streams of the sensor's own noise: channel i uses BASE + i.
 const STREAM_SENSOR_BASE: u64 = 1000;
 
-/// A trial of a sensor file: the sensor and the options of `magic simulate`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SensorTrialSpec {
-    pub sensor: SensorDef,
-    /// The path given to `--sensor-file` (recorded in trial.toml), if any.
-    pub sensor_file: Option<String>,
-    pub table: TableKind,
-    pub arm_hz: f64,
-    pub table_hz: f64,
-    pub amplitude_deg: f64,
-    /// Samples per rig channel at 3 Hz.
-    pub points: usize,
-    pub seed: u64,
-    /// Multiplies every noise: the A/D's, and the sensor's white noise and
-    /// bias instability (0 = noise-free, still quantised).
-    pub noise_scale: f64,
-    /// The rig at rest (arm and table still): `--static`.
-    pub static_rig: bool,
+with_programme! {
+    /// A trial of a sensor file: the sensor and the options of `magic simulate`.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct SensorTrialSpec {
+        pub sensor: SensorDef,
+        /// The path given to `--sensor-file` (recorded in trial.toml), if any.
+        pub sensor_file: Option<String>,
+        ..programme..
+        /// The rig at rest (arm and table still): `--static`.
+        pub static_rig: bool,
+    }
 }
 
 impl SensorTrialSpec {
@@ -102,27 +95,13 @@ impl SensorTrialSpec {
 
     /// A memo sensor's trial through its shipped file.
     pub fn from_spec(spec: &TrialSpec) -> Self {
-        SensorTrialSpec {
-            sensor: SensorDef::memo(spec.sensor),
-            sensor_file: None,
-            table: spec.table,
-            arm_hz: spec.arm_hz,
-            table_hz: spec.table_hz,
-            amplitude_deg: spec.amplitude_deg,
-            points: spec.points,
-            seed: spec.seed,
-            noise_scale: spec.noise_scale,
-            static_rig: false,
-        }
+        SensorTrialSpec::from_programme(SensorDef::memo(spec.sensor), None, spec.programme(), false)
     }
 
-    /// The numbers a [`TrialSpec`] checks (its sensor does not matter).
+    /// The programme's checks (the sensor does not matter), and a static
+    /// trial's.
     pub fn validate(&self) -> Result<(), RigError> {
-        let mut spec = TrialSpec::new(SensorKind::Watson, self.table, self.arm_hz, self.table_hz);
-        spec.amplitude_deg = self.amplitude_deg;
-        spec.points = self.points;
-        spec.noise_scale = self.noise_scale;
-        spec.validate()?;
+        self.programme().validate()?;
         if self.static_rig && (self.arm_hz != 0.0 || self.table_hz != 0.0) {
             return Err(RigError::InvalidSpec(
                 "a static trial has the arm and the table still (arm_hz = table_hz = 0)".into(),
@@ -140,18 +119,12 @@ impl SensorTrialSpec {
 /// What trial.toml's `[spec]` records of the trial asked for.
 impl From<&SensorTrialSpec> for RecordedSpec {
     fn from(spec: &SensorTrialSpec) -> Self {
-        RecordedSpec {
-            sensor: spec.sensor.name.clone(),
-            table: spec.table,
-            arm_hz: spec.arm_hz,
-            table_hz: spec.table_hz,
-            amplitude_deg: spec.amplitude_deg,
-            points: spec.points,
-            seed: spec.seed,
-            noise_scale: spec.noise_scale,
-            sensor_file: spec.sensor_file.clone(),
-            static_rig: spec.static_rig,
-        }
+        RecordedSpec::from_programme(
+            spec.sensor.name.clone(),
+            spec.programme(),
+            spec.sensor_file.clone(),
+            spec.static_rig,
+        )
     }
 }
 

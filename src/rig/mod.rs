@@ -30,7 +30,7 @@ pub mod units;
 pub use engine::SensorTrialSpec;
 pub use record::{RecordedSpec, TrialRecord, TruthRow};
 pub use sensor_file::{SensorDef, SensorFileError};
-pub use spec::{SensorKind, TableKind, TrialSpec};
+pub use spec::{Programme, SensorKind, TableKind, TrialSpec};
 
 use crate::dsp::DspError;
 use crate::io::{atomic, mg2, staging, IoError};

@@ -12,7 +12,7 @@ use super::constants::ARM_RADIUS_M;
 use super::draws::{gaussian, rng, STREAM_FLYBACK};
 use super::incidental::IncidentalMotion;
 use super::kinematics::SensorMotion;
-use super::spec::TableKind;
+use super::spec::with_programme;
 use super::table::TableMotion;
 use super::ChannelData;
 use rand::Rng;
@@ -48,25 +48,21 @@ pub struct TrialRecord {
     pub logger: Option<LoggerRecord>,
 }
 
-/// trial.toml's `[spec]`: what was asked for. For a memo sensor given by
-/// `--sensor NAME` it is written exactly as before sensor files existed;
-/// `sensor_file` (the path given to `--sensor-file`) and `static = true`
-/// (`--static`) appear only when used.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RecordedSpec {
-    /// The sensor's name (a memo sensor's, or the sensor file's `name`).
-    pub sensor: String,
-    pub table: TableKind,
-    pub arm_hz: f64,
-    pub table_hz: f64,
-    pub amplitude_deg: f64,
-    pub points: usize,
-    pub seed: u64,
-    pub noise_scale: f64,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sensor_file: Option<String>,
-    #[serde(default, rename = "static", skip_serializing_if = "std::ops::Not::not")]
-    pub static_rig: bool,
+with_programme! {
+    /// trial.toml's `[spec]`: what was asked for. For a memo sensor given by
+    /// `--sensor NAME` it is written exactly as before sensor files existed;
+    /// `sensor_file` (the path given to `--sensor-file`) and `static = true`
+    /// (`--static`) appear only when used.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct RecordedSpec {
+        /// The sensor's name (a memo sensor's, or the sensor file's `name`).
+        pub sensor: String,
+        ..programme..
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pub sensor_file: Option<String>,
+        #[serde(default, rename = "static", skip_serializing_if = "std::ops::Not::not")]
+        pub static_rig: bool,
+    }
 }
 
 /// trial.toml's `[logger]`: the sensor's own logger and its columns.

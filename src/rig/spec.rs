@@ -106,39 +106,90 @@ impl FromStr for TableKind {
     }
 }
 
-/// The parameters of one simulated trial.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TrialSpec {
-    pub sensor: SensorKind,
-    pub table: TableKind,
-    /// Mean arm rotation frequency ω0/2π, Hz (the rig: 0.06 to 0.15 Hz; 0 = arm still).
-    pub arm_hz: f64,
-    /// Table drive frequency, Hz (0 = table still).
-    pub table_hz: f64,
-    /// Table oscillation amplitude, degrees (default 20).
-    pub amplitude_deg: f64,
-    /// Samples per channel at 3 Hz (default 2048, as `point 1 2048`).
-    pub points: usize,
-    pub seed: u64,
-    /// Multiplies every channel's white noise (0 = noise-free, still quantised).
-    pub noise_scale: f64,
+/// Declares a spec struct with the programme's fields (what the rig is asked
+/// to run, whatever the sensor) between its own, so that each of these fields
+/// is written once for the three specs of the trial's flow: [`TrialSpec`]
+/// here, `engine::SensorTrialSpec` and `record::RecordedSpec` (trial.toml's
+/// `[spec]`). The structs stay flat, so `Spec { seed, ..Spec::new(…) }` and
+/// trial.toml's keys (in declaration order: the struct's own fields before
+/// `..programme..`, the programme's, then the rest) are as before. Each gets
+/// `programme()` and `from_programme(own fields…, programme, rest…)`.
+macro_rules! with_programme {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident {
+            $( $(#[$hm:meta])* $hvis:vis $hf:ident : $ht:ty, )*
+            ..programme..
+            $( $(#[$tm:meta])* $tvis:vis $tf:ident : $tt:ty, )*
+        }
+    ) => {
+        $(#[$meta])*
+        $vis struct $name {
+            $( $(#[$hm])* $hvis $hf: $ht, )*
+            pub table: $crate::rig::spec::TableKind,
+            /// Mean arm rotation frequency ω0/2π, Hz (the rig: 0.06 to 0.15 Hz; 0 = arm still).
+            pub arm_hz: f64,
+            /// Table drive frequency, Hz (0 = table still).
+            pub table_hz: f64,
+            /// Table oscillation amplitude, degrees (default 20).
+            pub amplitude_deg: f64,
+            /// Samples per rig channel at 3 Hz (default 2048, as `point 1 2048`).
+            pub points: usize,
+            pub seed: u64,
+            /// Multiplies every noise (the A/D's; a sensor file's white noise
+            /// and bias instability): 0 = noise-free, still quantised.
+            pub noise_scale: f64,
+            $( $(#[$tm])* $tvis $tf: $tt, )*
+        }
+
+        impl $name {
+            /// The programme's fields of this spec.
+            pub fn programme(&self) -> $crate::rig::spec::Programme {
+                $crate::rig::spec::Programme {
+                    table: self.table,
+                    arm_hz: self.arm_hz,
+                    table_hz: self.table_hz,
+                    amplitude_deg: self.amplitude_deg,
+                    points: self.points,
+                    seed: self.seed,
+                    noise_scale: self.noise_scale,
+                }
+            }
+
+            /// The spec of these fields and this programme.
+            #[allow(clippy::too_many_arguments)]
+            pub fn from_programme(
+                $( $hf: $ht, )*
+                programme: $crate::rig::spec::Programme,
+                $( $tf: $tt, )*
+            ) -> Self {
+                $name {
+                    $( $hf, )*
+                    table: programme.table,
+                    arm_hz: programme.arm_hz,
+                    table_hz: programme.table_hz,
+                    amplitude_deg: programme.amplitude_deg,
+                    points: programme.points,
+                    seed: programme.seed,
+                    noise_scale: programme.noise_scale,
+                    $( $tf, )*
+                }
+            }
+        }
+    };
+}
+pub(crate) use with_programme;
+
+with_programme! {
+    /// The programme alone: what the rig runs, for any sensor. Its checks
+    /// are every spec's.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Programme {
+        ..programme..
+    }
 }
 
-impl TrialSpec {
-    /// A spec with the defaults: 20° amplitude, 2048 points, seed 1, noise ×1.
-    pub fn new(sensor: SensorKind, table: TableKind, arm_hz: f64, table_hz: f64) -> Self {
-        TrialSpec {
-            sensor,
-            table,
-            arm_hz,
-            table_hz,
-            amplitude_deg: 20.0,
-            points: 2048,
-            seed: 1,
-            noise_scale: 1.0,
-        }
-    }
-
+impl Programme {
     /// Checks the ranges the rig and the 3 Hz data system can honour.
     pub fn validate(&self) -> Result<(), RigError> {
         let bad = |what: String| Err(RigError::InvalidSpec(what));
@@ -170,5 +221,35 @@ impl TrialSpec {
             ));
         }
         Ok(())
+    }
+}
+
+with_programme! {
+    /// The parameters of one simulated trial of a memo sensor.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct TrialSpec {
+        pub sensor: SensorKind,
+        ..programme..
+    }
+}
+
+impl TrialSpec {
+    /// A spec with the defaults: 20° amplitude, 2048 points, seed 1, noise ×1.
+    pub fn new(sensor: SensorKind, table: TableKind, arm_hz: f64, table_hz: f64) -> Self {
+        TrialSpec {
+            sensor,
+            table,
+            arm_hz,
+            table_hz,
+            amplitude_deg: 20.0,
+            points: 2048,
+            seed: 1,
+            noise_scale: 1.0,
+        }
+    }
+
+    /// Checks the ranges the rig and the 3 Hz data system can honour.
+    pub fn validate(&self) -> Result<(), RigError> {
+        self.programme().validate()
     }
 }
