@@ -5,38 +5,12 @@
 
 mod common;
 
+use common::SessionDirs as Dirs;
+
 use magic::script::catalog::{Group, COMMANDS};
 use magic::script::{Session, SessionOptions};
 use rhai::Dynamic;
 use std::path::PathBuf;
-
-struct Dirs {
-    _root: common::Scratch,
-    data: PathBuf,
-    out: PathBuf,
-}
-
-fn dirs(name: &str) -> Dirs {
-    let root = common::Scratch::new("finite-out", name);
-    let data = root.join("data");
-    let out = root.join("out");
-    std::fs::create_dir_all(&data).unwrap();
-    std::fs::create_dir_all(&out).unwrap();
-    Dirs {
-        _root: root,
-        data,
-        out,
-    }
-}
-
-fn session(d: &Dirs) -> Session {
-    Session::new(SessionOptions {
-        data_dir: d.data.clone(),
-        out_dir: d.out.clone(),
-        ..SessionOptions::default()
-    })
-    .unwrap()
-}
 
 /// Every float in a result (maps and arrays walked), as (path, value).
 fn floats(v: &Dynamic, at: &str, out: &mut Vec<(String, f64)>) {
@@ -136,12 +110,12 @@ fn every_returned_number_is_finite_or_an_error() {
             c.name
         );
     }
-    let d = dirs("returned");
+    let d = Dirs::new("finite-out", "returned");
     let mut bad = Vec::new();
     let mut refused = 0;
     for setup in HOSTILE {
         for (name, call) in CALLS {
-            let mut s = session(&d);
+            let mut s = d.session();
             let _ = s
                 .run_source("setup.rhai", setup)
                 .unwrap_or_else(|e| panic!("{setup}: {}", e.message));
@@ -173,8 +147,8 @@ fn every_returned_number_is_finite_or_an_error() {
 fn polyfit_on_an_axis_that_overflows_is_an_error_not_a_hang() {
     // x(19) = -1e308 + 18·1e307: the product 1.8e308 overflows: the SVD of a NaN matrix would
     // never converge, so it must be refused before it.
-    let d = dirs("polyfit-inf");
-    let mut s = session(&d);
+    let d = Dirs::new("finite-out", "polyfit-inf");
+    let mut s = d.session();
     let e = s
         .run_source(
             "p.rhai",
@@ -190,8 +164,8 @@ fn polyfit_on_an_axis_that_overflows_is_an_error_not_a_hang() {
 
 #[test]
 fn polyfit_on_a_step_of_1e_300_is_an_ill_conditioned_error() {
-    let d = dirs("polyfit");
-    let mut s = session(&d);
+    let d = Dirs::new("finite-out", "polyfit");
+    let mut s = d.session();
     let e = s
         .run_source(
             "p.rhai",
@@ -209,8 +183,8 @@ fn polyfit_on_a_step_of_1e_300_is_an_ill_conditioned_error() {
 
 #[test]
 fn a_tiny_resample_rate_is_shown_compactly() {
-    let d = dirs("resample");
-    let mut s = session(&d);
+    let d = Dirs::new("finite-out", "resample");
+    let mut s = d.session();
     let e = s
         .run_source(
             "r.rhai",
@@ -234,8 +208,8 @@ fn parse(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn csv_headers_quote_commas_and_quotes_in_units() {
-    let d = dirs("csv");
-    let mut s = session(&d);
+    let d = Dirs::new("finite-out", "csv");
+    let mut s = d.session();
     for (unit, name) in [
         ("a,b", "x_a,b"),
         ("in\"", "x_in\""),
@@ -270,8 +244,8 @@ fn csv_headers_quote_commas_and_quotes_in_units() {
 
 #[test]
 fn an_x_axis_that_overflows_is_refused_not_written_as_inf() {
-    let d = dirs("csv-inf");
-    let mut s = session(&d);
+    let d = Dirs::new("finite-out", "csv-inf");
+    let mut s = d.session();
     let e = s
         .run_source(
             "w.rhai",

@@ -14,6 +14,8 @@
 
 mod common;
 
+use common::SessionDirs as Dirs;
+
 use magic::frames::XAxis;
 use magic::script::catalog::{Group, COMMANDS};
 use magic::script::{Limits, Session, SessionOptions};
@@ -404,23 +406,8 @@ const EXEMPT: &[(&str, &str)] = &[
 /// meter their filter loops in `dsp::resample`).
 const NO_INNER_METER: &[&str] = &[];
 
-struct Dirs {
-    _root: common::Scratch,
-    data: PathBuf,
-    out: PathBuf,
-}
-
 fn dirs(name: &str) -> Dirs {
-    let root = common::Scratch::new("limits", name);
-    let data = root.join("data");
-    let out = root.join("out");
-    std::fs::create_dir_all(&data).unwrap();
-    std::fs::create_dir_all(&out).unwrap();
-    Dirs {
-        _root: root,
-        data,
-        out,
-    }
+    Dirs::new("limits", name)
 }
 
 /// A session over `d` with the given ceiling and timeout, frames 1 and 2
@@ -428,14 +415,12 @@ fn dirs(name: &str) -> Dirs {
 /// `big.npy` in the data folder holding `n` values.
 fn session(d: &Dirs, n: usize, max_memory: u64, timeout: Duration) -> Session {
     let s = Session::new(SessionOptions {
-        data_dir: d.data.clone(),
-        out_dir: d.out.clone(),
         limits: Limits {
             max_memory,
             timeout,
             ..Limits::default()
         },
-        ..SessionOptions::default()
+        ..d.options()
     })
     .unwrap();
     {

@@ -345,24 +345,17 @@ fn resample_fft_and_resample_poly_options_match_scipy() {
 // ---- The commands, through a script session ----
 
 use magic::frames::XAxis;
-use magic::script::{Session, SessionOptions};
+use magic::script::Session;
 
-fn session(name: &str) -> (Session, common::Scratch) {
-    let root = common::Scratch::new("sigproc-filters", name);
-    let data = root.join("data");
-    let out = root.join("out");
-    std::fs::create_dir_all(&data).unwrap();
-    std::fs::create_dir_all(&out).unwrap();
-    let s = Session::new(SessionOptions {
-        data_dir: data,
-        out_dir: out,
-        ..SessionOptions::default()
-    })
-    .unwrap();
+/// A session on empty folders with the 600-point test signal in frame 1
+/// (100 Hz).
+fn session(name: &str) -> (Session, common::SessionDirs) {
+    let dirs = common::SessionDirs::new("sigproc-filters", name);
+    let s = dirs.session();
     s.workspace_mut()
         .put("test", 1, x(), XAxis::uniform(0.0, 1.0 / FS, "s"))
         .unwrap();
-    (s, root)
+    (s, dirs)
 }
 
 fn run(s: &mut Session, src: &str) -> rhai::Dynamic {
@@ -370,115 +363,124 @@ fn run(s: &mut Session, src: &str) -> rhai::Dynamic {
         .unwrap_or_else(|e| panic!("{src}: {}", e.message))
 }
 
+/// The message of a script that must fail.
+fn refusal(s: &mut Session, src: &str) -> String {
+    s.run_source("t.rhai", src).expect_err(src).message
+}
+
 fn values(s: &Session, f: usize) -> Vec<f64> {
     s.workspace().frame(f).unwrap().values.clone()
 }
 
+/// A script's array of numbers, or of rows of numbers, row by row.
+fn floats(v: rhai::Dynamic) -> Vec<f64> {
+    v.into_array()
+        .unwrap()
+        .into_iter()
+        .flat_map(|x| {
+            if x.is_array() {
+                floats(x)
+            } else {
+                vec![x.as_float().unwrap()]
+            }
+        })
+        .collect()
+}
+
+/// Runs each call and compares frame `frame` with its recorded output.
+fn frames_match(s: &mut Session, frame: usize, cases: &[(&str, &str, f64)]) {
+    for &(call, name, tol) in cases {
+        let _ = run(s, call);
+        close(call, &values(s, frame), rec(name), tol);
+    }
+}
+
 #[test]
 fn iirfilter_returns_scipys_sos_ba_and_zpk_maps() {
-    let (mut s, _root) = session("iirfilter");
-    let v = run(
-        &mut s,
-        "let f = iirfilter(4, [10.0, 25.0], \"stop\", 100.0, #{ftype: \"ellip\", rp: 1.0, rs: 60.0}); f.sos",
-    );
-    let rows: Vec<f64> = v
-        .into_array()
-        .unwrap()
-        .into_iter()
-        .flat_map(|r| {
-            r.into_array()
-                .unwrap()
-                .into_iter()
-                .map(|x| x.as_float().unwrap())
-        })
-        .collect();
-    close(
-        "ellip_stop_4.sos (script)",
-        &rows,
-        rec("ellip_stop_4.sos"),
-        1e-10,
-    );
-    let b = run(&mut s, "iirfilter(3, 10.0, \"highpass\", 100.0, #{ftype: \"ellip\", rp: 1.0, rs: 50.0, output: \"ba\"}).b");
-    let b: Vec<f64> = b
-        .into_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_float().unwrap())
-        .collect();
-    close("ellip_high_3.b (script)", &b, rec("ellip_high_3.b"), 1e-10);
-    let p = run(
-        &mut s,
-        "iirfilter(5, 10.0, \"high\", 100.0, #{ftype: \"bessel\", output: \"zpk\"}).p",
-    );
-    let p: Vec<f64> = p
-        .into_array()
-        .unwrap()
-        .into_iter()
-        .flat_map(|r| {
-            r.into_array()
-                .unwrap()
-                .into_iter()
-                .map(|x| x.as_float().unwrap())
-        })
-        .collect();
-    close(
-        "bessel_high_5.p (script)",
-        &p,
-        rec("bessel_high_5.p"),
-        1e-10,
-    );
-    // A Chebyshev design without its ripple is refused, naming the option.
-    let e = s
-        .run_source(
-            "t.rhai",
+    let (mut s, _dirs) = session("iirfilter");
+    for (src, name) in [
+        (
+            "let f = iirfilter(4, [10.0, 25.0], \"stop\", 100.0, #{ftype: \"ellip\", rp: 1.0, rs: 60.0}); f.sos",
+            "ellip_stop_4.sos",
+        ),
+        (
+            "iirfilter(3, 10.0, \"highpass\", 100.0, #{ftype: \"ellip\", rp: 1.0, rs: 50.0, output: \"ba\"}).b",
+            "ellip_high_3.b",
+        ),
+        (
+            "iirfilter(5, 10.0, \"high\", 100.0, #{ftype: \"bessel\", output: \"zpk\"}).p",
+            "bessel_high_5.p",
+        ),
+    ] {
+        close(
+            &format!("{name} (script)"),
+            &floats(run(&mut s, src)),
+            rec(name),
+            1e-10,
+        );
+    }
+    // A Chebyshev design without its ripple is refused, naming the option;
+    // so is a misspelt option.
+    for (src, said) in [
+        (
             "iirfilter(4, 5.0, \"low\", 100.0, #{ftype: \"cheby1\"})",
-        )
-        .unwrap_err()
-        .message;
-    assert!(e.starts_with("iirfilter: a cheby1 design needs rp"), "{e}");
-    let e = s
-        .run_source(
-            "t.rhai",
+            "iirfilter: a cheby1 design needs rp",
+        ),
+        (
             "iirfilter(4, 5.0, \"low\", 100.0, #{ftyp: \"cheby1\"})",
-        )
-        .unwrap_err()
-        .message;
-    assert!(e.contains("no option named 'ftyp'"), "{e}");
+            "no option named 'ftyp'",
+        ),
+    ] {
+        let e = refusal(&mut s, src);
+        assert!(e.contains(said), "{e}");
+    }
 }
 
 #[test]
 fn design_and_apply_commands_filter_forward_as_sosfilt() {
-    let (mut s, _root) = session("apply");
-    for (call, name) in [
-        ("cheby1(1, 2, 4, 0.5, 5.0, \"low\")", "cheby1_low_4.sosfilt"),
+    let (mut s, _dirs) = session("apply");
+    let cases = [
+        (
+            "cheby1(1, 2, 4, 0.5, 5.0, \"low\")",
+            "cheby1_low_4.sosfilt",
+            1e-10,
+        ),
         (
             "cheby2(1, 2, 3, 40.0, [5.0, 20.0], \"bandpass\")",
             "cheby2_band_3.sosfilt",
+            1e-10,
         ),
         (
             "ellip(1, 2, 4, 1.0, 60.0, [10.0, 25.0], \"stop\")",
             "ellip_stop_4.sosfilt",
+            1e-10,
         ),
-        ("bessel(1, 2, 5, 10.0, \"high\")", "bessel_high_5.sosfilt"),
+        (
+            "bessel(1, 2, 5, 10.0, \"high\")",
+            "bessel_high_5.sosfilt",
+            1e-10,
+        ),
         (
             "butter(1, 2, 4, [10.0, 25.0], \"stop\")",
             "butter_stop_4.sosfilt",
+            1e-10,
         ),
-        ("iirnotch(1, 2, 10.0, 30.0)", "iirnotch.lfilter"),
+        ("iirnotch(1, 2, 10.0, 30.0)", "iirnotch.lfilter", 1e-10),
         (
             "sosfilt(1, 2, iirfilter(5, 10.0, \"high\", 100.0, #{ftype: \"cheby1\", rp: 1.0}))",
             "cheby1_high_5.sosfilt",
+            1e-10,
         ),
-    ] {
-        let _ = run(&mut s, call);
-        close(call, &values(&s, 2), rec(name), 1e-10);
+    ];
+    for case in cases {
+        frames_match(&mut s, 2, &[case]);
         assert_eq!(s.workspace().frame(2).unwrap().x_axis.step(), 0.01);
     }
 }
 
 #[test]
 fn zero_phase_commands_take_scipys_options() {
-    let (mut s, _root) = session("zero-phase");
+    let (mut s, _dirs) = session("zero-phase");
     let ba = rec("ba_butter4");
     let arr = |v: &[f64]| {
         format!(
@@ -499,55 +501,45 @@ fn zero_phase_commands_take_scipys_options() {
         let _ = run(&mut s, &format!("filtfilt(1, 2, {b}, {a}{opts})"));
         close(name, &values(&s, 2), rec(name), 1e-9);
     }
-    let _ = run(
+    frames_match(
         &mut s,
-        "sosfiltfilt(1, 2, iirfilter(4, [5.0, 20.0], \"band\", 100.0, #{ftype: \"ellip\", rp: 0.5, rs: 40.0}), #{padtype: \"even\", padlen: 30})",
+        2,
+        &[
+            (
+                "sosfiltfilt(1, 2, iirfilter(4, [5.0, 20.0], \"band\", 100.0, #{ftype: \"ellip\", rp: 0.5, rs: 40.0}), #{padtype: \"even\", padlen: 30})",
+                "sosfiltfilt_ellip_even_30",
+                1e-10,
+            ),
+            (
+                "lfilter(1, 2, [0.2, 0.3, -0.1], [1.0, -0.5, 0.1], #{zi: [0.5, -0.25]})",
+                "lfilter_zi",
+                1e-12,
+            ),
+            // The positional Butterworth form still works, stop band included.
+            (
+                "filtfilt(1, 2, 4, [10.0, 25.0], \"stop\")",
+                "sosfiltfilt_butter_stop",
+                1e-10,
+            ),
+        ],
     );
-    close(
-        "sosfiltfilt_ellip_even_30",
-        &values(&s, 2),
-        rec("sosfiltfilt_ellip_even_30"),
-        1e-10,
-    );
-    let _ = run(
+    let e = refusal(
         &mut s,
-        "lfilter(1, 2, [0.2, 0.3, -0.1], [1.0, -0.5, 0.1], #{zi: [0.5, -0.25]})",
+        "filtfilt(1, 2, [1.0], [1.0], #{padtype: \"odd\", padlen: 600})",
     );
-    close("lfilter_zi", &values(&s, 2), rec("lfilter_zi"), 1e-12);
-    // The positional Butterworth form still works, stop band included.
-    let _ = run(&mut s, "filtfilt(1, 2, 4, [10.0, 25.0], \"stop\")");
-    close(
-        "sosfiltfilt_butter_stop",
-        &values(&s, 2),
-        rec("sosfiltfilt_butter_stop"),
-        1e-10,
-    );
-    let e = s
-        .run_source(
-            "t.rhai",
-            "filtfilt(1, 2, [1.0], [1.0], #{padtype: \"odd\", padlen: 600})",
-        )
-        .unwrap_err()
-        .message;
     assert!(e.starts_with("filtfilt: ") && e.contains("600"), "{e}");
 }
 
 #[test]
 fn firwin_and_freqz_give_scipys_taps_and_response_frames() {
-    let (mut s, _root) = session("freqz");
+    let (mut s, _dirs) = session("freqz");
     let h = run(
         &mut s,
         "firwin(51, [5.0, 15.0, 30.0], 100.0, #{window: [\"kaiser\", 8.6], pass_zero: false})",
     );
-    let h: Vec<f64> = h
-        .into_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_float().unwrap())
-        .collect();
     close(
         "firwin_kaiser_multi (script)",
-        &h,
+        &floats(h),
         rec("firwin_kaiser_multi"),
         1e-13,
     );
@@ -567,12 +559,14 @@ fn firwin_and_freqz_give_scipys_taps_and_response_frames() {
     let axis = s.workspace().frame(3).unwrap().x_axis;
     assert_eq!(axis.unit, "Hz");
     assert!((axis.step() - 100.0 / 1024.0).abs() < 1e-15);
-    let _ = run(&mut s, "freqz(iirfilter(3, [5.0, 20.0], \"band\", 100.0, #{ftype: \"cheby1\", rp: 1.0, output: \"ba\"}), 3, 4, #{worN: 200})");
-    close(
-        "freqz_cheby1_ba.gain",
-        &values(&s, 3),
-        rec("freqz_cheby1_ba.gain"),
-        1e-10,
+    frames_match(
+        &mut s,
+        3,
+        &[(
+            "freqz(iirfilter(3, [5.0, 20.0], \"band\", 100.0, #{ftype: \"cheby1\", rp: 1.0, output: \"ba\"}), 3, 4, #{worN: 200})",
+            "freqz_cheby1_ba.gain",
+            1e-10,
+        )],
     );
     let axis = s.workspace().frame(4).unwrap().x_axis;
     assert_eq!(axis.unit, "rad/sample");
@@ -581,46 +575,38 @@ fn firwin_and_freqz_give_scipys_taps_and_response_frames() {
 
 #[test]
 fn decimate_defaults_to_scipys_iir_and_resample_fft_sets_the_new_step() {
-    let (mut s, _root) = session("rate");
-    let _ = run(&mut s, "decimate(1, 2, 4)");
-    close(
-        "decimate_iir_4",
-        &values(&s, 2),
-        rec("decimate_iir_4"),
-        1e-10,
-    );
-    assert!((s.workspace().frame(2).unwrap().x_axis.step() - 0.04).abs() < 1e-15);
-    let _ = run(
-        &mut s,
-        "decimate(1, 2, 5, #{ftype: \"fir\", zero_phase: false})",
-    );
-    close(
-        "decimate_fir_5_causal",
-        &values(&s, 2),
-        rec("decimate_fir_5_causal"),
-        1e-10,
-    );
-    let _ = run(&mut s, "resample_fft(1, 2, 450)");
-    close(
-        "resample_fft_450",
-        &values(&s, 2),
-        rec("resample_fft_450"),
-        1e-12,
-    );
-    let step = s.workspace().frame(2).unwrap().x_axis.step();
-    assert!((step - 0.01 * 600.0 / 450.0).abs() < 1e-15, "{step}");
-    let _ = run(&mut s, "resample(1, 2, 150.0, #{window: \"hann\"})");
-    close(
-        "resample_poly_hann_3_2",
-        &values(&s, 2),
-        rec("resample_poly_hann_3_2"),
-        1e-12,
-    );
-    let _ = run(&mut s, "resample(1, 2, 25.0, #{padtype: \"mean\"})");
-    close(
-        "resample_poly_mean_1_4",
-        &values(&s, 2),
-        rec("resample_poly_mean_1_4"),
-        1e-12,
-    );
+    let (mut s, _dirs) = session("rate");
+    // Each call against its recording, and the step of the new rate (the
+    // signal is at 0.01 s).
+    for (call, name, tol, step) in [
+        ("decimate(1, 2, 4)", "decimate_iir_4", 1e-10, 0.04),
+        (
+            "decimate(1, 2, 5, #{ftype: \"fir\", zero_phase: false})",
+            "decimate_fir_5_causal",
+            1e-10,
+            0.05,
+        ),
+        (
+            "resample_fft(1, 2, 450)",
+            "resample_fft_450",
+            1e-12,
+            0.01 * 600.0 / 450.0,
+        ),
+        (
+            "resample(1, 2, 150.0, #{window: \"hann\"})",
+            "resample_poly_hann_3_2",
+            1e-12,
+            1.0 / 150.0,
+        ),
+        (
+            "resample(1, 2, 25.0, #{padtype: \"mean\"})",
+            "resample_poly_mean_1_4",
+            1e-12,
+            0.04,
+        ),
+    ] {
+        frames_match(&mut s, 2, &[(call, name, tol)]);
+        let got = s.workspace().frame(2).unwrap().x_axis.step();
+        assert!((got - step).abs() < 1e-15, "{call}: step {got}");
+    }
 }

@@ -13,6 +13,8 @@
 
 mod common;
 
+use common::SessionDirs as Dirs;
+
 use common::fixtures::{self, assert_rel, rel_err as rel, rows};
 
 use magic::dsp::allan::{self, DataType, Estimator, Taus};
@@ -25,34 +27,6 @@ use std::path::PathBuf;
 
 fn fixture(name: &str) -> String {
     fixtures::read(&format!("fits/{name}"))
-}
-
-struct Dirs {
-    _root: common::Scratch,
-    data: PathBuf,
-    out: PathBuf,
-}
-
-fn dirs(name: &str) -> Dirs {
-    let root = common::Scratch::new("sigproc-fits", name);
-    let data = root.join("data");
-    let out = root.join("out");
-    std::fs::create_dir_all(&data).unwrap();
-    std::fs::create_dir_all(&out).unwrap();
-    Dirs {
-        _root: root,
-        data,
-        out,
-    }
-}
-
-fn session(d: &Dirs) -> Session {
-    Session::new(SessionOptions {
-        data_dir: d.data.clone(),
-        out_dir: d.out.clone(),
-        ..SessionOptions::default()
-    })
-    .unwrap()
 }
 
 fn put(s: &Session, frame: i64, values: &[f64], dx: f64) {
@@ -207,8 +181,8 @@ fn every_estimator_matches_allantools_on_every_grid() {
 
 #[test]
 fn the_script_commands_store_taus_deviations_and_errors() {
-    let d = dirs("allan-script");
-    let mut s = session(&d);
+    let d = Dirs::new("sigproc-fits", "allan-script");
+    let mut s = d.session();
     // The 10-point phase set at 1 s, and the 9-point frequency set.
     put(&s, 1, &NBS14_PHASE, 1.0);
     put(&s, 2, &NBS14_FREQ, 1.0);
@@ -310,8 +284,8 @@ const NORRIS: [(f64, f64); 36] = [
 #[test]
 fn norris_by_regress_and_polyfit_meets_the_certified_values() {
     let (y, x): (Vec<f64>, Vec<f64>) = NORRIS.iter().copied().unzip();
-    let d = dirs("norris");
-    let mut s = session(&d);
+    let d = Dirs::new("sigproc-fits", "norris");
+    let mut s = d.session();
     put(&s, 1, &x, 1.0);
     put(&s, 2, &y, 1.0);
     let r = run(&mut s, "point(1, 36); regress(1, 2)");
@@ -492,8 +466,8 @@ fn polyfit_and_regress_match_numpy_and_scipy() {
     check("p2", std::slice::from_ref(&f.p), 1e-11);
     check("cov2", f.cov.as_ref().unwrap(), 1e-10);
     // The same through the script, x and w as frames.
-    let d = dirs("polyfit");
-    let mut s = session(&d);
+    let d = Dirs::new("sigproc-fits", "polyfit");
+    let mut s = d.session();
     put(&s, 1, &x, 1.0);
     put(&s, 2, &y, 1.0);
     put(&s, 3, &w, 1.0);
@@ -914,8 +888,8 @@ fn nist_nonlinear_problems_meet_the_certified_values_from_both_starts() {
 
 #[test]
 fn curvefit_through_the_script_fits_misra1a_with_an_x_frame() {
-    let d = dirs("curvefit");
-    let mut s = session(&d);
+    let d = Dirs::new("sigproc-fits", "curvefit");
+    let mut s = d.session();
     let (y, x): (Vec<f64>, Vec<f64>) = MISRA1A.iter().copied().unzip();
     put(&s, 1, &y, 1.0);
     put(&s, 2, &x, 1.0);
@@ -1080,8 +1054,8 @@ fn curvefit_with_an_active_bound_meets_scipys_constrained_optimum() {
     }
     // The same through a script, the lower bounds as one number for every
     // parameter (−1e9: inactive, as SciPy's 0 is), the upper as an array.
-    let d = dirs("curvefit_bounds");
-    let mut sess = session(&d);
+    let d = Dirs::new("sigproc-fits", "curvefit_bounds");
+    let mut sess = d.session();
     put(&sess, 1, &y, x[1] - x[0]);
     let m = run(
         &mut sess,
@@ -1114,8 +1088,8 @@ fn sinefit_standard_errors_are_the_least_squares_ones() {
             0.4 + 1.3 * (std::f64::consts::TAU * 2.37 * t + 0.6).sin() + noise
         })
         .collect();
-    let d = dirs("sinefit");
-    let mut s = session(&d);
+    let d = Dirs::new("sigproc-fits", "sinefit");
+    let mut s = d.session();
     s.workspace_mut()
         .put("test", 1, y.clone(), XAxis::uniform(3.0, 1.0 / fs, "s"))
         .unwrap();

@@ -4,37 +4,11 @@
 
 mod common;
 
+use common::SessionDirs as Dirs;
+
 use magic::rig::{SensorKind, TableKind};
 use magic::script::{Session, SessionOptions};
 use std::path::PathBuf;
-
-struct Dirs {
-    _root: common::Scratch,
-    data: PathBuf,
-    out: PathBuf,
-}
-
-fn trial(name: &str) -> Dirs {
-    let root = common::Scratch::new("sigproc", name);
-    let data = root.join("trial");
-    common::simulated_trial(&data, SensorKind::Watson, TableKind::Horiz, 600);
-    let out = root.join("out");
-    std::fs::create_dir_all(&out).unwrap();
-    Dirs {
-        _root: root,
-        data,
-        out,
-    }
-}
-
-fn session(d: &Dirs) -> Session {
-    Session::new(SessionOptions {
-        data_dir: d.data.clone(),
-        out_dir: d.out.clone(),
-        ..SessionOptions::default()
-    })
-    .unwrap()
-}
 
 fn float(s: &mut Session, expr: &str) -> f64 {
     let v = s
@@ -54,8 +28,8 @@ fn error(s: &mut Session, script: &str) -> String {
 
 #[test]
 fn every_signal_command_runs_from_a_script() {
-    let d = trial("all");
-    let mut s = session(&d);
+    let d = Dirs::with_trial("sigproc", "all", SensorKind::Watson, TableKind::Horiz, 600);
+    let mut s = d.session();
     let script = r#"
         // A 100 Hz test signal: 2 Hz sine of amplitude 3 plus noise.
         noise(1, 4000, 0.1, 42);
@@ -219,8 +193,8 @@ fn every_signal_command_runs_from_a_script() {
 
 #[test]
 fn bad_input_gives_clear_errors_naming_the_command() {
-    let d = trial("bad");
-    let mut s = session(&d);
+    let d = Dirs::with_trial("sigproc", "bad", SensorKind::Watson, TableKind::Horiz, 600);
+    let mut s = d.session();
     let _ = s
         .run_source(
             "a.rhai",

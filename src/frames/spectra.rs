@@ -382,7 +382,18 @@ impl Workspace {
         self.put_all(command, &[(dest, y)], axis_t, "the spline overflowed")
     }
 
-    /// `interp_xy(X, Y, T, D[, #{…}])`: through irregular knots.
+    /// `interp_xy(X, Y, T, D)`: the curve through the knots (x from frame
+    /// X's values, y from Y's), linearly interpolated at the x values held
+    /// in frame T, into D; a target outside the knots is an error. D's x
+    /// axis is the targets' when they are evenly spaced (point 1 at T's
+    /// first value, in seconds), else T's own. The script's form without
+    /// options.
+    pub fn interp_xy(&mut self, x: i64, y: i64, at: i64, dest: i64) -> FrameResult<()> {
+        self.interp_xy_with(x, y, at, dest, Kind::Linear, Outside::default())
+    }
+
+    /// `interp_xy(X, Y, T, D[, #{…}])`: through irregular knots, of any
+    /// kind, with `interp1d`'s fill or extrapolation outside them.
     pub fn interp_xy_with(
         &mut self,
         x: i64,
@@ -418,5 +429,39 @@ impl Workspace {
                 })?;
         let axis = self.targets_axis(command, at, targets)?;
         self.put_all(command, &[(dest, out)], axis, "the spline overflowed")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn knots() -> Workspace {
+        let mut ws = Workspace::new();
+        ws.set_frame("test", 1, vec![0.0, 1.0, 3.0]).unwrap();
+        ws.set_frame("test", 2, vec![0.0, 2.0, 6.0]).unwrap();
+        ws
+    }
+
+    /// The form without options is the linear kind: y = 2x through the
+    /// knots (0, 0), (1, 2), (3, 6), evenly spaced targets give the axis.
+    #[test]
+    fn interp_xy_without_options_is_the_linear_kind() {
+        let mut ws = knots();
+        ws.set_frame("test", 3, vec![0.5, 1.5, 2.5]).unwrap();
+        ws.interp_xy(1, 2, 3, 9).unwrap();
+        let got = ws.frame(9).unwrap();
+        assert_eq!(got.values, [1.0, 3.0, 5.0]);
+        assert!(got.x_axis.same_as(&XAxis::uniform(0.5, 1.0, "s")));
+        let mut with = knots();
+        with.set_frame("test", 3, vec![0.5, 1.5, 2.5]).unwrap();
+        with.interp_xy_with(1, 2, 3, 9, Kind::Linear, Outside::default())
+            .unwrap();
+        assert_eq!(with.frame(9).unwrap().values, got.values);
+        // A target past the last knot is refused, and D is left alone.
+        ws.set_frame("test", 4, vec![4.0]).unwrap();
+        let e = ws.interp_xy(1, 2, 4, 9).unwrap_err().to_string();
+        assert!(e.starts_with("interp_xy: frame 4's"), "{e}");
+        assert_eq!(ws.frame(9).unwrap().values, [1.0, 3.0, 5.0]);
     }
 }

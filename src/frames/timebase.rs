@@ -1,7 +1,8 @@
 //! Time bases from outside the rig: CSV logs read as they come (a separator
 //! of their own, time stamps in ms or ISO 8601, jitter and dropped samples
-//! put on a uniform grid), interpolation through irregular knots
-//! (`interp_xy`), and `resample` to any rate.
+//! put on a uniform grid), the x axis an interpolation's targets give its
+//! result (`targets_axis`, for `interp_xy` in `spectra.rs`), and `resample`
+//! to any rate.
 //!
 //! Rules (for users in `docs/commands.md`): these readers and commands work
 //! on whole frames, as `sigproc.rs`'s do; a timed read stores every frame it
@@ -412,38 +413,6 @@ impl Workspace {
         } else {
             self.axis_of(command, at)
         }
-    }
-
-    /// `interp_xy(X, Y, T, D)`: the curve through the knots (x from frame
-    /// X's values, y from Y's), linearly interpolated at the x values held
-    /// in frame T, into D. D's x axis is the targets' when they are evenly
-    /// spaced (point 1 at T's first value, in seconds), else T's own.
-    pub fn interp_xy(&mut self, x: i64, y: i64, at: i64, dest: i64) -> FrameResult<()> {
-        let command = "interp_xy";
-        frame_number(command, dest)?;
-        let xs = self.whole(command, x)?;
-        let ys = self.whole(command, y)?;
-        let targets = self.whole(command, at)?;
-        if xs.len() != ys.len() {
-            return Err(FrameError::Invalid {
-                command,
-                message: format!(
-                    "frames {x} and {y} hold {} and {} points: each knot needs an x and a value",
-                    xs.len(),
-                    ys.len()
-                ),
-            });
-        }
-        let out =
-            dsp::resample::interp_knots(xs, ys, targets, &self.budget).map_err(|e| match e {
-                DspError::Design(m) | DspError::Argument(m) => FrameError::Invalid {
-                    command,
-                    message: format!("frame {at}'s {m} of frames {x}, {y}"),
-                },
-                DspError::Budget(source) => FrameError::Budget { command, source },
-            })?;
-        let axis = self.targets_axis(command, at, targets)?;
-        self.put(command, dest, out, axis)
     }
 
     /// `resample(S, D, rate_hz)`: S at a new rate, anti-aliased: polyphase

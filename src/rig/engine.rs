@@ -14,7 +14,7 @@ use super::kinematics::{RigGeometry, SensorMotion, ShaftState};
 use super::record::*;
 use super::rotation::{attitude, body_to_lab};
 use super::sensor_file::{column, Mount, SensorDef};
-use super::spec::{with_programme, SensorKind, TableKind, TrialSpec};
+use super::spec::{with_programme, Programme, SensorKind, TableKind, TrialSpec};
 use super::{RigError, Trial};
 use crate::budget::Budget;
 use crate::dsp::butterworth::LowPass;
@@ -46,18 +46,12 @@ with_programme! {
 impl SensorTrialSpec {
     /// The defaults of `magic simulate`: 20°, 2048 points, seed 1, noise ×1.
     pub fn new(sensor: SensorDef, table: TableKind, arm_hz: f64, table_hz: f64) -> Self {
-        SensorTrialSpec {
+        SensorTrialSpec::from_programme(
             sensor,
-            sensor_file: None,
-            table,
-            arm_hz,
-            table_hz,
-            amplitude_deg: 20.0,
-            points: 2048,
-            seed: 1,
-            noise_scale: 1.0,
-            static_rig: false,
-        }
+            None,
+            Programme::new(table, arm_hz, table_hz),
+            false,
+        )
     }
 
     /// The rig at rest for `duration_s` (points = round(3·duration)).

@@ -190,6 +190,20 @@ with_programme! {
 }
 
 impl Programme {
+    /// The programme with `magic simulate`'s defaults: 20° amplitude, 2048
+    /// points, seed 1, noise ×1.
+    pub fn new(table: TableKind, arm_hz: f64, table_hz: f64) -> Self {
+        Programme {
+            table,
+            arm_hz,
+            table_hz,
+            amplitude_deg: 20.0,
+            points: 2048,
+            seed: 1,
+            noise_scale: 1.0,
+        }
+    }
+
     /// Checks the ranges the rig and the 3 Hz data system can honour.
     pub fn validate(&self) -> Result<(), RigError> {
         let bad = |what: String| Err(RigError::InvalidSpec(what));
@@ -236,16 +250,7 @@ with_programme! {
 impl TrialSpec {
     /// A spec with the defaults: 20° amplitude, 2048 points, seed 1, noise ×1.
     pub fn new(sensor: SensorKind, table: TableKind, arm_hz: f64, table_hz: f64) -> Self {
-        TrialSpec {
-            sensor,
-            table,
-            arm_hz,
-            table_hz,
-            amplitude_deg: 20.0,
-            points: 2048,
-            seed: 1,
-            noise_scale: 1.0,
-        }
+        TrialSpec::from_programme(sensor, Programme::new(table, arm_hz, table_hz))
     }
 
     /// Checks the ranges the rig and the 3 Hz data system can honour.

@@ -13,6 +13,7 @@ pub mod catalog;
 mod command;
 mod correlation;
 mod error;
+mod figure_builder;
 mod filter_args;
 mod filters;
 mod fits;

@@ -69,6 +69,63 @@ impl Drop for Scratch {
     }
 }
 
+/// A data folder and an output folder for a library `Session`, in a
+/// scratch folder removed on drop: the set-up of the suites that drive the
+/// library (`finite_out`, `limits`, `sigproc_fits`, `sigproc_script`).
+pub struct SessionDirs {
+    _root: Scratch,
+    pub data: PathBuf,
+    pub out: PathBuf,
+}
+
+impl SessionDirs {
+    /// Empty `data` and `out` folders.
+    pub fn new(suite: &str, name: &str) -> SessionDirs {
+        let root = Scratch::new(suite, name);
+        let data = root.join("data");
+        std::fs::create_dir_all(&data).unwrap();
+        SessionDirs::around(root, data)
+    }
+
+    /// `data` a simulated trial ([`simulated_trial`]), `out` empty.
+    pub fn with_trial(
+        suite: &str,
+        name: &str,
+        sensor: magic::rig::SensorKind,
+        table: magic::rig::TableKind,
+        points: usize,
+    ) -> SessionDirs {
+        let root = Scratch::new(suite, name);
+        let data = root.join("trial");
+        simulated_trial(&data, sensor, table, points);
+        SessionDirs::around(root, data)
+    }
+
+    fn around(root: Scratch, data: PathBuf) -> SessionDirs {
+        let out = root.join("out");
+        std::fs::create_dir_all(&out).unwrap();
+        SessionDirs {
+            _root: root,
+            data,
+            out,
+        }
+    }
+
+    /// `magic run`'s options over these folders (the default limits).
+    pub fn options(&self) -> magic::script::SessionOptions {
+        magic::script::SessionOptions {
+            data_dir: self.data.clone(),
+            out_dir: self.out.clone(),
+            ..magic::script::SessionOptions::default()
+        }
+    }
+
+    /// A session with [`SessionDirs::options`].
+    pub fn session(&self) -> magic::script::Session {
+        magic::script::Session::new(self.options()).unwrap()
+    }
+}
+
 /// A simulated trial of the built-in twin written to `dir` (seed 1, the
 /// library default), for suites that need a real trial folder.
 pub fn simulated_trial(
