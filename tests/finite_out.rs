@@ -8,9 +8,7 @@ mod common;
 use common::SessionDirs as Dirs;
 
 use magic::script::catalog::{Group, COMMANDS};
-use magic::script::{Session, SessionOptions};
 use rhai::Dynamic;
-use std::path::PathBuf;
 
 /// Every float in a result (maps and arrays walked), as (path, value).
 fn floats(v: &Dynamic, at: &str, out: &mut Vec<(String, f64)>) {

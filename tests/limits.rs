@@ -19,7 +19,6 @@ use common::SessionDirs as Dirs;
 use magic::frames::XAxis;
 use magic::script::catalog::{Group, COMMANDS};
 use magic::script::{Limits, Session, SessionOptions};
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// The memory ceiling of the memory cases: 1 MiB.

@@ -21,9 +21,8 @@ use magic::dsp::allan::{self, DataType, Estimator, Taus};
 use magic::dsp::curvefit::{curvefit_within, CurveFitOptions};
 use magic::dsp::polyfit::{polyfit_full, CovMode};
 use magic::frames::XAxis;
-use magic::script::{Session, SessionOptions};
+use magic::script::Session;
 use rhai::Dynamic;
-use std::path::PathBuf;
 
 fn fixture(name: &str) -> String {
     fixtures::read(&format!("fits/{name}"))

@@ -7,8 +7,7 @@ mod common;
 use common::SessionDirs as Dirs;
 
 use magic::rig::{SensorKind, TableKind};
-use magic::script::{Session, SessionOptions};
-use std::path::PathBuf;
+use magic::script::Session;
 
 fn float(s: &mut Session, expr: &str) -> f64 {
     let v = s
