@@ -335,6 +335,20 @@ fn pitch_rate(r: &TruthRow) -> f64 {
     r.pitch_rate_deg_s
 }
 
+/// The rms the gyro platform's wander puts on a platform accelerometer: a
+/// tilt e(t) of rms w (trial.toml's `platform_wander_rms_deg`) turns g·sin e
+/// into the fore-aft (pitch) and lateral (roll) axes; the vertical sees
+/// g(1 − cos e), under 3e-6 m/s². (The held part of the tilt is a constant,
+/// taken out with the mean.)
+fn platform_tilt(c: &Case, file: &str) -> f64 {
+    match file {
+        "faac.mg2" | "laac.mg2" => {
+            9.8062 * c.record.sensor["platform_wander_rms_deg"].to_radians()
+        }
+        _ => 0.0,
+    }
+}
+
 #[test]
 fn gyro_horiz() {
     let c = case(SensorKind::Gyro, TableKind::Horiz, 0.12, 0.13, "gyro", 11);
@@ -352,8 +366,11 @@ fn gyro_horiz() {
             c.label,
             noise(&c, file)
         );
-        // Driven: white A/D noise plus quantisation and the 0.2-0.5 % frame error.
-        assert!(d < 1.3 * noise(&c, file), "{} {x} vs {y}: {d:.5}", c.label);
+        // Driven: white A/D noise plus quantisation and the 0.2-0.5 % frame
+        // error, and on the horizontal axes the platform's wander tilting g
+        // into them (`platform_tilt`).
+        let floor = noise(&c, file).hypot(platform_tilt(&c, file));
+        assert!(d < 1.3 * floor, "{} {x} vs {y}: {d:.5}", c.label);
     }
     let (l32, l33) = listing_32_33(&c.better);
     check_c(&c, 32, &l32, sfore, At::Arm, "strapdown fore-aft");
@@ -372,8 +389,10 @@ fn gyro_vert() {
             c.label,
             noise(&c, file)
         );
-        // Driven: white A/D noise plus quantisation and the 0.3 % frame error.
-        assert!(d < 1.3 * noise(&c, file), "{} {x} vs {y}: {d:.5}", c.label);
+        // Driven: white A/D noise plus quantisation and the 0.3 % frame
+        // error, and the platform's wander (`platform_tilt`).
+        let floor = noise(&c, file).hypot(platform_tilt(&c, file));
+        assert!(d < 1.3 * floor, "{} {x} vs {y}: {d:.5}", c.label);
     }
     // Lateral on the pitching table is incidental (frame 35 ~ 0.002 m/s²):
     // what 54 shows is noise plus the platform's pitch-to-roll coupling, g·k·φ
@@ -382,7 +401,9 @@ fn gyro_vert() {
     let k = c.record.sensor["pitch_to_roll_coupling"];
     let coupling =
         9.8062 * k * c.record.table.amplitude_deg.to_radians() / std::f64::consts::SQRT_2;
-    let bound = noise(&c, "laac.mg2").hypot(coupling);
+    let bound = noise(&c, "laac.mg2")
+        .hypot(coupling)
+        .hypot(platform_tilt(&c, "laac.mg2"));
     eprintln!(
         "{} (b) 54 vs 35: rms {d:.5} (amp {a:.4}); noise (+) coupling {k} predicts {bound:.5}",
         c.label

@@ -415,8 +415,23 @@ fn table1_is_recovered_from_simulated_trials() {
             r.correction
         );
     }
+    // The means also carry the platform's wander averaged over the record,
+    // which trial.toml's held error does not: at most
+    // `wander_mean_bound_deg` whatever its phases (0.03° at σ 0.05°,
+    // τ 60 s, 682 s).
+    let wander_mean = magic::rig::platform::wander_mean_bound_deg(
+        magic::rig::platform::WANDER_FRACTION_OF_VERTICAL_ERROR
+            * magic::memo::sensors::GYRO_VERTICAL_ERROR_DEG,
+        magic::rig::platform::WANDER_TAU_S,
+        gh.truth.last().map_or(0.0, |r| r.t_s),
+    );
+    eprintln!("the wander's record mean is at most {wander_mean:.4}°");
     for r in rows.iter().filter(|r| r.part != Part::Amp) {
-        let limit = if r.part == Part::Phase { 1.0 } else { 0.01 };
+        let limit = if r.part == Part::Phase {
+            1.0
+        } else {
+            0.01 + wander_mean
+        };
         assert!(
             r.corrected_error_deg().abs() < limit,
             "{} {} ({}): corrected error {:+.4}° (uncorrected {:+.4}°, {})",

@@ -6,6 +6,7 @@
 
 use super::arm::ArmSpeedLaw;
 use super::constants::ARM_HARMONICS;
+use super::platform::{PlatformWander, WANDER_FRACTION_OF_VERTICAL_ERROR, WANDER_TAU_S};
 use super::sensors::PlatformError;
 use super::table::TableMotion;
 use rand::{Rng, SeedableRng};
@@ -32,8 +33,8 @@ pub(super) fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 /// The same draws for any sensor: `vertical_error_deg` bounds the gyro
-/// platform's error (drawn whether or not the sensor has a platform, so the
-/// stream is the same for every sensor).
+/// platform's held error (drawn whether or not the sensor has a platform, so
+/// the stream is the same for every sensor) and scales its wander.
 pub(super) fn draw_parameters_for(
     seed: u64,
     arm_hz: f64,
@@ -66,12 +67,22 @@ pub(super) fn draw_parameters_for(
     };
     let error_deg = vertical_error_deg * rng.gen_range(0.5..1.0);
     let direction: f64 = rng.gen_range(0.0..2.0 * PI);
+    // The wander's phases on their own stream, so no draw above moves.
+    let wander = PlatformWander::draw(
+        &mut self::rng(seed, STREAM_WANDER),
+        WANDER_FRACTION_OF_VERTICAL_ERROR * vertical_error_deg,
+        WANDER_TAU_S,
+    );
     let platform = PlatformError {
         pitch_error_deg: error_deg * direction.cos(),
         roll_error_deg: error_deg * direction.sin(),
+        wander,
     };
     (arm, theta_start_rad, table, platform)
 }
+
+/// The stream of the gyro platform's wander (`rig::platform`).
+pub(super) const STREAM_WANDER: u64 = 5;
 
 /// The stream of the motors' realised speeds ([`stated_speed_errors`]).
 pub(super) const STREAM_MOTORS: u64 = 4;

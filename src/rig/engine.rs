@@ -182,7 +182,8 @@ struct InputMaker {
     need_force: bool,
     need_rate: bool,
     need_accel: bool,
-    platform: Option<(f64, f64, f64)>,
+    /// The gyro platform's error (held + wander) and its pitch-to-roll coupling.
+    platform: Option<(super::sensors::PlatformError, f64)>,
 }
 
 impl InputMaker {
@@ -194,7 +195,7 @@ impl InputMaker {
         }
     }
 
-    fn inputs(&self, motion: &SensorMotion) -> CaseInputs {
+    fn inputs(&self, motion: &SensorMotion, t_s: f64) -> CaseInputs {
         let mut out = CaseInputs::default();
         if self.need_force {
             let f = motion.specific_force_strapdown();
@@ -207,9 +208,10 @@ impl InputMaker {
             out.acceleration =
                 self.to_case(&(motion.body_to_lab.transpose() * motion.acceleration_m_s2));
         }
-        if let Some((pitch_error_deg, roll_error_deg, coupling)) = self.platform {
+        if let Some((error, coupling)) = &self.platform {
             // The gyro package (rig::sensors::SensorModel::gyro_package).
             let (pitch, _, yaw) = attitude(&motion.body_to_lab);
+            let (pitch_error_deg, roll_error_deg) = error.at_deg(t_s);
             let platform = body_to_lab(
                 yaw,
                 pitch_error_deg.to_radians(),
@@ -298,13 +300,9 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
                 Some((_, super::channel::GInput::Acceleration))
             )
         }),
-        platform: def.platform.map(|p| {
-            (
-                platform_error.pitch_error_deg,
-                platform_error.roll_error_deg,
-                p.pitch_to_roll_coupling,
-            )
-        }),
+        platform: def
+            .platform
+            .map(|p| (platform_error, p.pitch_to_roll_coupling)),
     };
 
     // Rig-recorded channels (filtered, 3 Hz) and logger columns.
@@ -425,11 +423,13 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
                 phi_rate_rad_s: sensor_phi.1,
                 phi_accel_rad_s2: sensor_phi.2,
             };
-            // A rig at rest repeats its state: the same motion, computed once.
-            let fresh = !matches!(&cached, Some((s, _, _)) if *s == state);
+            // A rig at rest repeats its state: the same motion, computed once
+            // (a gyro platform's wander moves even then).
+            let fresh = maker.platform.is_some()
+                || !matches!(&cached, Some((s, _, _)) if *s == state);
             if fresh {
                 let motion = geometry.motion_from(&state, sin_cos_theta);
-                let inputs = maker.inputs(&motion);
+                let inputs = maker.inputs(&motion, t_s);
                 cached = Some((state, motion, inputs));
             }
             let (_, motion, inputs) = cached.as_ref().expect("set above");
@@ -642,15 +642,7 @@ pub fn sensor_constants(
         });
     }
     if let Some(p) = &def.platform {
-        out.insert(
-            "platform_pitch_error_deg".into(),
-            platform_error.pitch_error_deg,
-        );
-        out.insert(
-            "platform_roll_error_deg".into(),
-            platform_error.roll_error_deg,
-        );
-        out.insert("pitch_to_roll_coupling".into(), p.pitch_to_roll_coupling);
+        platform_error.insert_constants(p.pitch_to_roll_coupling, &mut out);
     }
     out
 }

@@ -18,6 +18,7 @@ pub mod engine;
 pub use crate::memo as constants;
 pub mod incidental;
 pub mod kinematics;
+pub mod platform;
 pub mod record;
 pub mod rotation;
 pub mod sensor_file;

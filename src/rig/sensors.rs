@@ -6,6 +6,7 @@
 use super::calibration::{self, Calibration};
 use super::constants::sensors as k;
 use super::kinematics::SensorMotion;
+use super::platform::PlatformWander;
 use super::rotation::{attitude, body_to_lab};
 use super::spec::{SensorKind, TableKind};
 use crate::dsp::oscillator::{Oscillator, RunningOscillator};
@@ -43,11 +44,30 @@ pub fn sensor_channels(sensor: SensorKind) -> Vec<SensorChannel> {
     }
 }
 
-/// The gyro package's imperfect vertical reference (drawn per trial).
+/// The gyro package's imperfect vertical reference: a tilt held through
+/// the trial (drawn per trial) plus its wander (`rig::platform`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlatformError {
     pub pitch_error_deg: f64,
     pub roll_error_deg: f64,
+    pub wander: PlatformWander,
+}
+
+impl PlatformError {
+    /// The platform's (pitch, roll) error at `t_s`, degrees: held + wander.
+    pub fn at_deg(&self, t_s: f64) -> (f64, f64) {
+        let (p, r) = self.wander.at_deg(t_s);
+        (self.pitch_error_deg + p, self.roll_error_deg + r)
+    }
+
+    /// trial.toml's keys for the platform (the same from either engine).
+    pub fn insert_constants(&self, coupling: f64, out: &mut BTreeMap<String, f64>) {
+        out.insert("platform_pitch_error_deg".into(), self.pitch_error_deg);
+        out.insert("platform_roll_error_deg".into(), self.roll_error_deg);
+        out.insert("platform_wander_tau_s".into(), self.wander.tau_s);
+        out.insert("platform_wander_rms_deg".into(), self.wander.rms_deg());
+        out.insert("pitch_to_roll_coupling".into(), coupling);
+    }
 }
 
 /// A sensor with its internal state, run at the internal rate.
@@ -56,6 +76,8 @@ pub struct SensorModel {
     table: TableKind,
     dynamics: Option<RunningOscillator>,
     platform: PlatformError,
+    /// The trial clock of the step being made (the platform's wander).
+    t_s: f64,
 }
 
 /// The second-order dynamics of the slow sensors (None: "fast", G within
@@ -91,6 +113,7 @@ impl SensorModel {
             table,
             dynamics,
             platform,
+            t_s: 0.0,
         })
     }
 
@@ -103,15 +126,8 @@ impl SensorModel {
         }
         match self.kind {
             SensorKind::Gyro => {
-                out.insert(
-                    "platform_pitch_error_deg".into(),
-                    self.platform.pitch_error_deg,
-                );
-                out.insert(
-                    "platform_roll_error_deg".into(),
-                    self.platform.roll_error_deg,
-                );
-                out.insert("pitch_to_roll_coupling".into(), k::GYRO_PITCH_TO_ROLL);
+                self.platform
+                    .insert_constants(k::GYRO_PITCH_TO_ROLL, &mut out);
             }
             SensorKind::Watson => {
                 out.insert("true_deg_s_per_v".into(), k::WATSON_TRUE_DEG_S_PER_V);
@@ -130,8 +146,15 @@ impl SensorModel {
         out
     }
 
-    /// Advances one internal step; writes the outputs of
-    /// [`sensor_channels`] (in that order) into `outputs`.
+    /// Advances one internal step at trial time `t_s`; writes the outputs
+    /// of [`sensor_channels`] (in that order) into `outputs`.
+    pub fn step_at(&mut self, t_s: f64, motion: &SensorMotion, outputs: &mut [f64]) {
+        self.t_s = t_s;
+        self.step(motion, outputs);
+    }
+
+    /// [`SensorModel::step_at`] at the clock of the last step (the wander
+    /// held where it was).
     pub fn step(&mut self, motion: &SensorMotion, outputs: &mut [f64]) {
         match self.kind {
             SensorKind::Gyro => self.gyro_package(motion, outputs),
@@ -174,10 +197,11 @@ impl SensorModel {
     /// case; pitch and roll are the gimbal angles between case and platform.
     fn gyro_package(&mut self, motion: &SensorMotion, outputs: &mut [f64]) {
         let (pitch, _, yaw) = attitude(&motion.body_to_lab);
+        let (pitch_error_deg, roll_error_deg) = self.platform.at_deg(self.t_s);
         let platform = body_to_lab(
             yaw,
-            self.platform.pitch_error_deg.to_radians(),
-            self.platform.roll_error_deg.to_radians() + k::GYRO_PITCH_TO_ROLL * pitch,
+            pitch_error_deg.to_radians(),
+            roll_error_deg.to_radians() + k::GYRO_PITCH_TO_ROLL * pitch,
         );
         let force = platform.transpose() * motion.specific_force_lab();
         let (gimbal_pitch, gimbal_roll, _) = attitude(&(platform.transpose() * motion.body_to_lab));

@@ -88,7 +88,7 @@ pub fn run_builtin(spec: &TrialSpec) -> Result<Trial, RigError> {
         };
         let motion = geometry.motion_from(&state, sin_cos_theta);
         analog[0] = phi_rad.to_degrees();
-        sensor.step(&motion, &mut analog[1..]);
+        sensor.step_at(t_s, &motion, &mut analog[1..]);
         for (value, filter) in analog.iter_mut().zip(filters.iter_mut()) {
             *value = filter.step(*value);
         }
