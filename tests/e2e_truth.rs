@@ -342,9 +342,7 @@ fn pitch_rate(r: &TruthRow) -> f64 {
 /// taken out with the mean.)
 fn platform_tilt(c: &Case, file: &str) -> f64 {
     match file {
-        "faac.mg2" | "laac.mg2" => {
-            9.8062 * c.record.sensor["platform_wander_rms_deg"].to_radians()
-        }
+        "faac.mg2" | "laac.mg2" => 9.8062 * c.record.sensor["platform_wander_rms_deg"].to_radians(),
         _ => 0.0,
     }
 }

@@ -194,8 +194,9 @@ fn paper_writes_every_figure_and_both_reports() {
     assert!(v("inclinometer_pointwise_012") > v("inclinometer_deviation_012"));
     assert!(v("inclinometer_pointwise_030") > v("inclinometer_deviation_030") + 0.55);
     // The observations the twin contradicts are rows, said so, with their
-    // cause, and they FAIL (the twin's platform error is constant per trial,
-    // it draws no zero error, its Schaevitz follows the calculated gains).
+    // cause, and they FAIL (the twin's platform wanders only within the
+    // memo's 0.2°, it draws no zero error, its Schaevitz follows the
+    // calculated gains).
     for id in [
         "gyro_roll_qualitative",
         "gyro_pitch_offset_1deg",
@@ -417,7 +418,7 @@ fn table1_is_recovered_from_simulated_trials() {
     }
     // The means also carry the platform's wander averaged over the record,
     // which trial.toml's held error does not: at most
-    // `wander_mean_bound_deg` whatever its phases (0.03° at σ 0.05°,
+    // `wander_mean_bound_deg` whatever its phases (printed: σ 0.02°,
     // τ 60 s, 682 s).
     let wander_mean = magic::rig::platform::wander_mean_bound_deg(
         magic::rig::platform::WANDER_FRACTION_OF_VERTICAL_ERROR

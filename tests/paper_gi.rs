@@ -99,8 +99,15 @@ fn g_times_the_inclinometer_equals_the_accelerometer_to_second_order() {
     // The motion is the arm's: |a| near R ω0² (the speed law's harmonics
     // add up to a tenth), the pitch the table's 20° and the incidental pitch.
     let r_w2 = magic::memo::ARM_RADIUS_M * (2.0 * std::f64::consts::PI * 0.16f64).powi(2);
-    assert!(acc > 0.9 * r_w2 && acc < 1.3 * r_w2, "|a| {acc} against R ω0² {r_w2}");
-    assert!((pitch.to_degrees() - 20.0).abs() < 1.0, "{}", pitch.to_degrees());
+    assert!(
+        acc > 0.9 * r_w2 && acc < 1.3 * r_w2,
+        "|a| {acc} against R ω0² {r_w2}"
+    );
+    assert!(
+        (pitch.to_degrees() - 20.0).abs() < 1.0,
+        "{}",
+        pitch.to_degrees()
+    );
     let i_max = pitch + (acc / (g - acc)).atan();
     let second_order = acc * i_max.sin() + g * (i_max - i_max.sin());
     let quantisation = 0.5 * LSB_A + g * (0.5 * LSB_I).to_radians();
@@ -118,7 +125,11 @@ fn g_times_the_inclinometer_equals_the_accelerometer_to_second_order() {
     assert!(worst >= floor, "max |A − g·I| {worst:.4} below {floor:.4}");
     // First order: A and g·I are one quantity, slope of A on g·I within the
     // bound's share of the amplitude (g sin 20° ≈ 3.35 m/s²).
-    let gi: Vec<f64> = i_deg.iter().skip(skip).map(|i| g * i.to_radians()).collect();
+    let gi: Vec<f64> = i_deg
+        .iter()
+        .skip(skip)
+        .map(|i| g * i.to_radians())
+        .collect();
     let a = &a[skip..];
     let n = gi.len() as f64;
     let (mx, my) = (gi.iter().sum::<f64>() / n, a.iter().sum::<f64>() / n);

@@ -425,8 +425,8 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
             };
             // A rig at rest repeats its state: the same motion, computed once
             // (a gyro platform's wander moves even then).
-            let fresh = maker.platform.is_some()
-                || !matches!(&cached, Some((s, _, _)) if *s == state);
+            let fresh =
+                maker.platform.is_some() || !matches!(&cached, Some((s, _, _)) if *s == state);
             if fresh {
                 let motion = geometry.motion_from(&state, sin_cos_theta);
                 let inputs = maker.inputs(&motion, t_s);

@@ -22,11 +22,14 @@ pub const WANDER_COMPONENTS: usize = 16;
 /// over about a minute.
 pub const WANDER_TAU_S: f64 = 60.0;
 /// The wander's rms per axis as a fraction of the sensor file's
-/// `vertical_error_deg` (the memo's 0.2°): a quarter, 0.05°, so that the
-/// held error (0.1-0.2°) and the wander together stay within the memo's
-/// "agreement is within about 0.2°" of the pitch on the yawing table
-/// (Fig. 11).
-pub const WANDER_FRACTION_OF_VERTICAL_ERROR: f64 = 0.25;
+/// `vertical_error_deg` (the memo's 0.2°): a tenth, 0.02°, the room the
+/// memo's Fig. 11 leaves. Its pitch "agreement is within about 0.2°"
+/// (tested as max |51 − 28| < 0.25°) must hold the held error (up to 0.2°,
+/// 0.126° in pitch on the figures' gyro_h), the channel's noise peaks
+/// (0.02° rms, about 0.07° at most over 2046 samples) and the wander's
+/// peak (about 2.5 σ): at a quarter (0.05°) the figures' trial read
+/// 0.281°, beyond it.
+pub const WANDER_FRACTION_OF_VERTICAL_ERROR: f64 = 0.1;
 /// The synthesised band, Hz: from 1/(2 × 700 s) (slower is a constant over
 /// a 682 s record, the held error's part) to ten times the loop's corner
 /// 1/(2πτ), above which S(f) holds under 1 % of its power.
@@ -120,7 +123,13 @@ impl PlatformWander {
     /// The synthesised rms per axis, degrees: √(Σ A²/2), what the band
     /// holds of σ (the part below the band is the held error's).
     pub fn rms_deg(&self) -> f64 {
-        (self.pitch.amplitude_deg.iter().map(|a| a * a / 2.0).sum::<f64>()).sqrt()
+        (self
+            .pitch
+            .amplitude_deg
+            .iter()
+            .map(|a| a * a / 2.0)
+            .sum::<f64>())
+        .sqrt()
     }
 }
 
