@@ -32,7 +32,8 @@ pub(super) fn rows(
         value: worst,
         unit: "°",
         note: format!(
-            "gyro_h over the whole record; the difference is the platform's vertical-reference error (this trial: {platform:.3}° in pitch), the channel's 0.02° noise and 0.014° quantisation."
+            "gyro_h over the whole record; the difference is the platform's vertical-reference error (this trial: {platform:.3}° in pitch held, and its wander of rms {:.3}°), the channel's 0.02° noise and 0.014° quantisation.",
+            gh.record.sensor.get("platform_wander_rms_deg").copied().unwrap_or(f64::NAN)
         ),
     });
 
