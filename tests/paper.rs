@@ -194,8 +194,9 @@ fn paper_writes_every_figure_and_both_reports() {
     assert!(v("inclinometer_pointwise_012") > v("inclinometer_deviation_012"));
     assert!(v("inclinometer_pointwise_030") > v("inclinometer_deviation_030") + 0.55);
     // The observations the twin contradicts are rows, said so, with their
-    // cause, and they FAIL (the twin's platform error is constant per trial,
-    // it draws no zero error, its Schaevitz follows the calculated gains).
+    // cause, and they FAIL (the twin's platform wanders only within the
+    // memo's 0.2°, it draws no zero error, its Schaevitz follows the
+    // calculated gains).
     for id in [
         "gyro_roll_qualitative",
         "gyro_pitch_offset_1deg",
@@ -415,8 +416,23 @@ fn table1_is_recovered_from_simulated_trials() {
             r.correction
         );
     }
+    // The means also carry the platform's wander averaged over the record,
+    // which trial.toml's held error does not: at most
+    // `wander_mean_bound_deg` whatever its phases (printed: σ 0.02°,
+    // τ 60 s, 682 s).
+    let wander_mean = magic::rig::platform::wander_mean_bound_deg(
+        magic::rig::platform::WANDER_FRACTION_OF_VERTICAL_ERROR
+            * magic::memo::sensors::GYRO_VERTICAL_ERROR_DEG,
+        magic::rig::platform::WANDER_TAU_S,
+        gh.truth.last().map_or(0.0, |r| r.t_s),
+    );
+    eprintln!("the wander's record mean is at most {wander_mean:.4}°");
     for r in rows.iter().filter(|r| r.part != Part::Amp) {
-        let limit = if r.part == Part::Phase { 1.0 } else { 0.01 };
+        let limit = if r.part == Part::Phase {
+            1.0
+        } else {
+            0.01 + wander_mean
+        };
         assert!(
             r.corrected_error_deg().abs() < limit,
             "{} {} ({}): corrected error {:+.4}° (uncorrected {:+.4}°, {})",
