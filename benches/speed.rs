@@ -242,7 +242,7 @@ fn main() {
             sim_out.as_os_str(),
         ],
     );
-    let (_, watson_cpu) = cpu_runs(
+    let (watson_wall, watson_cpu) = cpu_runs(
         20,
         &[
             "run".as_ref(),
@@ -253,8 +253,11 @@ fn main() {
             o,
         ],
     );
+    // The simulation's kinematics run beside its arm and sensor passes (two
+    // threads), so its wall and CPU ratios differ: both are printed.
     println!(
-        "process: simulate 2048 points {sim_wall:.1} ms wall, {sim_cpu:.1} ms CPU: {:.1}x the watson.rhai run's CPU ({watson_cpu:.2} ms; goal <= 4x)",
+        "process: simulate 2048 points {sim_wall:.1} ms wall, {sim_cpu:.1} ms CPU: {:.1}x the watson.rhai run's wall ({watson_wall:.2} ms), {:.1}x its CPU ({watson_cpu:.2} ms; goal <= 4x)",
+        sim_wall / watson_wall,
         sim_cpu / watson_cpu
     );
 }

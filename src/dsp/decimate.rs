@@ -236,34 +236,114 @@ pub fn resample_fft_within(x: &[f64], num: usize, budget: &Budget) -> Result<Vec
     )?;
     let mut meter = budget.meter();
     let mut planner = FftPlanner::<f64>::new();
-    let mut spec: Vec<C64> = x.iter().map(|&v| C64::new(v, 0.0)).collect();
-    planner.plan_fft_forward(n_x).process(&mut spec);
-    meter.check()?;
     let s_fac = n_x as f64 / num as f64;
     let m = num.min(n_x);
     let m2 = m / 2 + 1;
     // X = rfft(x)[:m2], the unpaired bin at m/2 doubled (down) or halved (up).
-    let mut half: Vec<C64> = spec[..m2].to_vec();
-    drop(spec);
+    let mut half = rfft(x, &mut planner);
+    meter.check()?;
+    half.truncate(m2);
     if m.is_multiple_of(2) && num != n_x {
         half[m / 2] *= if num < n_x { 2.0 } else { 0.5 };
     }
-    // irfft(X / s_fac, n=num): bins 0 … num/2, Hermitian, imaginary parts
-    // of DC and of an even length's Nyquist bin dropped.
-    let mut y = vec![C64::new(0.0, 0.0); num];
+    // irfft(X / s_fac, n=num): bins 0 … num/2, imaginary parts of DC and of
+    // an even length's Nyquist bin dropped, bins past the cut zero.
     let top = num / 2;
+    let mut bins = vec![C64::new(0.0, 0.0); top + 1];
     for (k, v) in half.iter().enumerate().take(top + 1) {
         let v = v / s_fac;
-        if k == 0 || (num.is_multiple_of(2) && k == top) {
-            y[k] = C64::new(v.re, 0.0);
+        bins[k] = if k == 0 || (num.is_multiple_of(2) && k == top) {
+            C64::new(v.re, 0.0)
         } else {
-            y[k] = v;
-            y[num - k] = v.conj();
-        }
+            v
+        };
     }
-    planner.plan_fft_inverse(num).process(&mut y);
+    drop(half);
+    let y = irfft(&bins, num, &mut planner);
     meter.check()?;
-    Ok(y.iter().map(|c| c.re / num as f64).collect())
+    Ok(y)
+}
+
+/// e^{−2πi k/n} for k = 0 … count − 1, each the product of two exact
+/// table entries (k = hi·B + lo): within an ulp or two, for a few thousand
+/// `sin_cos` calls instead of one per k.
+fn twiddles(n: usize, count: usize) -> Vec<C64> {
+    const B: usize = 1024;
+    let w = |k: usize| {
+        let (s, c) = (-2.0 * std::f64::consts::PI * k as f64 / n as f64).sin_cos();
+        C64::new(c, s)
+    };
+    let low: Vec<C64> = (0..B.min(count)).map(w).collect();
+    let high: Vec<C64> = (0..count.div_ceil(B)).map(|h| w(h * B)).collect();
+    (0..count).map(|k| high[k / B] * low[k % B]).collect()
+}
+
+/// The n/2 + 1 bins of the real signal's DFT (numpy.fft.rfft): an even
+/// length through one complex transform of half the length (even samples
+/// in the real parts, odd in the imaginary), SciPy's saving; an odd length
+/// through a full complex transform.
+fn rfft(x: &[f64], planner: &mut FftPlanner<f64>) -> Vec<C64> {
+    let n = x.len();
+    if n < 4 || !n.is_multiple_of(2) {
+        let mut spec: Vec<C64> = x.iter().map(|&v| C64::new(v, 0.0)).collect();
+        planner.plan_fft_forward(n).process(&mut spec);
+        spec.truncate(n / 2 + 1);
+        return spec;
+    }
+    let h = n / 2;
+    let mut z: Vec<C64> = x.chunks_exact(2).map(|p| C64::new(p[0], p[1])).collect();
+    planner.plan_fft_forward(h).process(&mut z);
+    let w = twiddles(n, h);
+    let mut out = Vec::with_capacity(h + 1);
+    for k in 0..=h {
+        let zk = z[k % h];
+        let zc = z[(h - k) % h].conj();
+        // The even and odd samples' spectra, then X[k] = E + W^k O.
+        let e = (zk + zc) * 0.5;
+        let o = (zk - zc) * C64::new(0.0, -0.5);
+        let wk = if k < h { w[k] } else { C64::new(-1.0, 0.0) };
+        out.push(e + wk * o);
+    }
+    out
+}
+
+/// The real signal of `n` points whose rfft is `bins` (n/2 + 1 of them),
+/// numpy.fft.irfft(bins, n): an even length through one complex inverse of
+/// half the length, an odd one through a full Hermitian inverse.
+fn irfft(bins: &[C64], n: usize, planner: &mut FftPlanner<f64>) -> Vec<f64> {
+    let top = n / 2;
+    if n < 4 || !n.is_multiple_of(2) {
+        let mut y = vec![C64::new(0.0, 0.0); n];
+        for (k, v) in bins.iter().enumerate().take(top + 1) {
+            y[k] = *v;
+            if k != 0 && n - k != k {
+                y[n - k] = v.conj();
+            }
+        }
+        planner.plan_fft_inverse(n).process(&mut y);
+        return y.iter().map(|c| c.re / n as f64).collect();
+    }
+    let h = top;
+    let w = twiddles(n, h);
+    // E[k] = (X[k] + X[k+h]) / 2 and O[k] = (X[k] − X[k+h]) / (2 W^k), with
+    // X[k+h] = conj(X[h−k]); Z = E + iO transforms back to (even, odd).
+    let mut z: Vec<C64> = (0..h)
+        .map(|k| {
+            let xk = bins[k];
+            let xc = bins[h - k].conj();
+            let e = (xk + xc) * 0.5;
+            let o = (xk - xc) * 0.5 * w[k].conj();
+            e + C64::new(0.0, 1.0) * o
+        })
+        .collect();
+    planner.plan_fft_inverse(h).process(&mut z);
+    let scale = 1.0 / h as f64;
+    let mut y = Vec::with_capacity(n);
+    for c in &z {
+        y.push(c.re * scale);
+        y.push(c.im * scale);
+    }
+    y
 }
 
 #[cfg(test)]
@@ -280,6 +360,41 @@ mod tests {
         for (j, v) in y.iter().enumerate() {
             let want = (2.0 * std::f64::consts::PI * 3.0 * j as f64 / 96.0).cos();
             assert!((v - want).abs() < 1e-12, "{j}: {v} vs {want}");
+        }
+    }
+
+    /// The direct DFT, Σ x_j e^{−2πi jk/n}, for the half-length transforms.
+    fn dft(x: &[f64]) -> Vec<C64> {
+        let n = x.len();
+        (0..n)
+            .map(|k| {
+                x.iter().enumerate().fold(C64::new(0.0, 0.0), |acc, (j, &v)| {
+                    let a = -2.0 * std::f64::consts::PI * ((j * k) % n) as f64 / n as f64;
+                    acc + C64::new(a.cos(), a.sin()) * v
+                })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn half_length_real_transforms_match_the_direct_dft_and_invert() {
+        let mut planner = FftPlanner::<f64>::new();
+        for n in [2usize, 3, 4, 6, 7, 10, 64, 2050, 3000] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919) % 101) as f64 / 17.0 - 2.5 + (0.3 * i as f64).sin())
+                .collect();
+            let want = dft(&x);
+            let got = rfft(&x, &mut planner);
+            assert_eq!(got.len(), n / 2 + 1);
+            let scale = x.iter().map(|v| v.abs()).sum::<f64>();
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                assert!((g - w).norm() < 1e-12 * scale, "n {n} bin {k}: {g} vs {w}");
+            }
+            let back = irfft(&got, n, &mut planner);
+            assert_eq!(back.len(), n);
+            for (j, (b, v)) in back.iter().zip(&x).enumerate() {
+                assert!((b - v).abs() < 1e-12 * (1.0 + v.abs()), "n {n} point {j}: {b} vs {v}");
+            }
         }
     }
 

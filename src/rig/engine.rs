@@ -235,6 +235,30 @@ struct LoggerColumn {
     last_front: f64,
 }
 
+/// Steps of the 300 Hz loop held per pass (three arm and two kinematics
+/// buffers of this many steps: about 2 MB, whatever the trial's length).
+const STEP_CHUNK: usize = 2048;
+
+/// One step's time, arm (θ, its sine and cosine, ω and θ̈) and table
+/// angles (φ, φ̇, φ̈): the arm pass.
+#[derive(Clone, Copy)]
+struct ArmStep {
+    t_s: f64,
+    theta_rad: f64,
+    sin_cos_theta: (f64, f64),
+    omega_rad_s: f64,
+    theta_accel_rad_s2: f64,
+    phi: (f64, f64, f64),
+}
+
+/// One step's motion of the sensor, when the step needs it, and whether it
+/// repeats the step before's (a rig at rest): the kinematics pass.
+#[derive(Clone, Copy)]
+struct RigStep {
+    motion: Option<SensorMotion>,
+    repeat: bool,
+}
+
 /// Runs the trial in memory.
 pub fn run(spec: &SensorTrialSpec) -> Result<Trial, RigError> {
     run_within(spec, &Budget::unlimited())
@@ -363,7 +387,10 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
             spec.points as u64 * 130
         } else {
             0
-        };
+        }
+        + (STEP_CHUNK
+            * (3 * std::mem::size_of::<ArmStep>() + 2 * std::mem::size_of::<RigStep>()))
+            as u64;
     budget.check_bytes("the simulated trial", bytes)?;
 
     let mut filters = (0..filtered_count)
@@ -391,48 +418,108 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
     let rig_steps = (spec.points - 1) * substeps;
     let logger_steps = logger_samples.saturating_sub(1) * logger_stride;
     let total_steps = preroll_steps + rig_steps.max(logger_steps) + 1;
-    let mut theta_rad = theta_start_rad;
     let arm_turns = arm.omega0_rad_s != 0.0;
-    let mut cached: Option<(ShaftState, SensorMotion, CaseInputs)> = None;
-    let mut logged = 0usize;
-    for step in 0..total_steps {
-        if step & 0xFFFF == 0 {
-            budget.check_time()?;
-        }
-        let t_s = (step as f64 - preroll_steps as f64) * step_s;
-        // sin θ and cos θ once, for the speed law and the kinematics.
-        let sin_cos_theta = theta_rad.sin_cos();
-        let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration_from(sin_cos_theta);
-        let (phi_rad, phi_rate_rad_s, phi_accel_rad_s2) = table.angle_rate_acceleration(t_s);
-        let after_preroll = step >= preroll_steps;
-        let rig_sample = after_preroll
+    let points = spec.points;
+    // Which steps are samples: a pure function of the step (the logger's
+    // k-th instant is logged while k < logger_samples, as a count would say).
+    let is_rig_sample = |step: usize| {
+        step >= preroll_steps
             && (step - preroll_steps).is_multiple_of(substeps)
-            && (step - preroll_steps) / substeps < spec.points;
-        let logger_sample = after_preroll
-            && logged < logger_samples
-            && (step - preroll_steps).is_multiple_of(logger_stride);
-        let need_motion = motion_every_step || rig_sample || logger_sample;
-        if need_motion {
-            let sensor_phi = match def.mount {
-                Mount::Table => (phi_rad, phi_rate_rad_s, phi_accel_rad_s2),
-                Mount::Bracket => (0.0, 0.0, 0.0),
-            };
-            let state = ShaftState {
-                theta_rad,
+            && (step - preroll_steps) / substeps < points
+    };
+    let is_logger_sample = |step: usize| {
+        step >= preroll_steps
+            && (step - preroll_steps).is_multiple_of(logger_stride)
+            && (step - preroll_steps) / logger_stride < logger_samples
+    };
+
+    // The 300 Hz loop runs in chunks through three passes, each step's
+    // arithmetic exactly the one-pass loop's (the same bits): the arm's RK4
+    // (serial: each step starts from the last) with the table's angles, the
+    // kinematics (a pure function of the step's state: free to run beside
+    // the others), and the sensor, filters and sampling (serial: state and
+    // random streams). Chunk j's arm, chunk j − 1's kinematics and chunk
+    // j − 2's sensor run at once (rayon::join), so two cores share a trial
+    // (the kinematics about half of a step's work, the rest the other half).
+    // Arm pass: θ and its law at each step of a chunk, then θ advanced.
+    let arm_pass = |theta_rad: &mut f64, first: usize, out: &mut Vec<ArmStep>| {
+        out.clear();
+        for step in first..(first + STEP_CHUNK).min(total_steps) {
+            let t_s = (step as f64 - preroll_steps as f64) * step_s;
+            // sin θ and cos θ once, for the speed law and the kinematics.
+            let sin_cos_theta = theta_rad.sin_cos();
+            let (omega_rad_s, theta_accel_rad_s2) = arm.omega_and_acceleration_from(sin_cos_theta);
+            out.push(ArmStep {
+                t_s,
+                theta_rad: *theta_rad,
+                sin_cos_theta,
                 omega_rad_s,
                 theta_accel_rad_s2,
-                phi_rad: sensor_phi.0,
-                phi_rate_rad_s: sensor_phi.1,
-                phi_accel_rad_s2: sensor_phi.2,
-            };
-            // A rig at rest repeats its state: the same motion, computed once.
-            let fresh = !matches!(&cached, Some((s, _, _)) if *s == state);
-            if fresh {
-                let motion = geometry.motion_from(&state, sin_cos_theta);
-                let inputs = maker.inputs(&motion);
-                cached = Some((state, motion, inputs));
+                phi: table.angle_rate_acceleration(t_s),
+            });
+            // A still arm (ω0 = 0) stays where it is: RK4 would add exactly 0.
+            if arm_turns {
+                *theta_rad = arm.rk4_step_from(*theta_rad, omega_rad_s, step_s);
             }
-            let (_, motion, inputs) = cached.as_ref().expect("set above");
+        }
+    };
+    // Kinematics pass: the motion at each step that needs it.
+    let motion_pass = |first: usize, arm_steps: &[ArmStep], out: &mut Vec<RigStep>| {
+        out.clear();
+        let mut cached: Option<(ShaftState, SensorMotion)> = None;
+        for (i, a) in arm_steps.iter().enumerate() {
+            let step = first + i;
+            let need_motion =
+                motion_every_step || is_rig_sample(step) || is_logger_sample(step);
+            let mut repeat = false;
+            let motion = if need_motion {
+                let sensor_phi = match def.mount {
+                    Mount::Table => a.phi,
+                    Mount::Bracket => (0.0, 0.0, 0.0),
+                };
+                let state = ShaftState {
+                    theta_rad: a.theta_rad,
+                    omega_rad_s: a.omega_rad_s,
+                    theta_accel_rad_s2: a.theta_accel_rad_s2,
+                    phi_rad: sensor_phi.0,
+                    phi_rate_rad_s: sensor_phi.1,
+                    phi_accel_rad_s2: sensor_phi.2,
+                };
+                // A rig at rest repeats its state: the same motion, computed once.
+                repeat = matches!(&cached, Some((s, _)) if *s == state);
+                if !repeat {
+                    cached = Some((state, geometry.motion_from(&state, a.sin_cos_theta)));
+                }
+                cached.as_ref().map(|(_, m)| *m)
+            } else {
+                cached = None;
+                None
+            };
+            out.push(RigStep { motion, repeat });
+        }
+    };
+    let mut logged = 0usize;
+    let mut inputs = CaseInputs::default();
+    // Sensor pass: the inputs, the channels, the filters, the samples and
+    // the logger.
+    let mut record_pass = |first: usize, arm_steps: &[ArmStep], rig: &[RigStep]| {
+        for (i, (a, r)) in arm_steps.iter().zip(rig).enumerate() {
+            let step = first + i;
+            let t_s = a.t_s;
+            let phi_rad = a.phi.0;
+            let rig_sample = is_rig_sample(step);
+            let logger_sample = is_logger_sample(step);
+            let Some(motion) = &r.motion else {
+                analog[0] = phi_rad.to_degrees();
+                for (value, filter) in analog.iter_mut().zip(filters.iter_mut()) {
+                    *value = filter.step(*value);
+                }
+                continue;
+            };
+            if !r.repeat {
+                inputs = maker.inputs(motion);
+            }
+            let inputs = &inputs;
             analog[0] = phi_rad.to_degrees();
             for (value, ch) in analog[1..].iter_mut().zip(rig_channels.iter_mut()) {
                 let front = ch.front(inputs);
@@ -447,10 +534,10 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
                 *value = filter.step(*value);
             }
             if rig_sample {
-                for (column, value) in sampled.iter_mut().zip(&analog) {
+                for (column, value) in sampled.iter_mut().zip(analog.iter()) {
                     column.push(*value);
                 }
-                let theta_deg = wrap_deg_360(theta_rad.to_degrees());
+                let theta_deg = wrap_deg_360(a.theta_rad.to_degrees());
                 arm_angle_deg.push(theta_deg);
                 truth.push(truth_row(t_s, theta_deg, phi_rad, motion));
                 if def.logger.is_some() {
@@ -488,16 +575,37 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
                 log_text.push('\n');
                 logged += 1;
             }
-        } else {
-            analog[0] = phi_rad.to_degrees();
-            for (value, filter) in analog.iter_mut().zip(filters.iter_mut()) {
-                *value = filter.step(*value);
-            }
         }
-        // A still arm (ω0 = 0) stays where it is: RK4 would add exactly 0.
-        if arm_turns {
-            theta_rad = arm.rk4_step_from(theta_rad, omega_rad_s, step_s);
-        }
+    };
+    let chunks = total_steps.div_ceil(STEP_CHUNK);
+    let mut theta_rad = theta_start_rad;
+    let mut next_arm = Vec::with_capacity(STEP_CHUNK);
+    let mut cur_arm = Vec::with_capacity(STEP_CHUNK);
+    let mut prev_arm = Vec::with_capacity(STEP_CHUNK);
+    let mut cur_rig = Vec::with_capacity(STEP_CHUNK);
+    let mut prev_rig = Vec::with_capacity(STEP_CHUNK);
+    for j in 0..chunks + 2 {
+        budget.check_time()?;
+        rayon::join(
+            || {
+                if j >= 2 {
+                    record_pass((j - 2) * STEP_CHUNK, &prev_arm, &prev_rig);
+                }
+                if j < chunks {
+                    arm_pass(&mut theta_rad, j * STEP_CHUNK, &mut next_arm);
+                }
+            },
+            || {
+                if (1..=chunks).contains(&j) {
+                    motion_pass((j - 1) * STEP_CHUNK, &cur_arm, &mut cur_rig);
+                }
+            },
+        );
+        // Chunk j − 1 goes to be recorded, chunk j to its kinematics; the
+        // recorded chunk's buffer is filled again.
+        std::mem::swap(&mut prev_arm, &mut cur_arm);
+        std::mem::swap(&mut cur_arm, &mut next_arm);
+        std::mem::swap(&mut prev_rig, &mut cur_rig);
     }
 
     // White noise at the A/D, then quantisation through each calibration.
