@@ -368,10 +368,12 @@ mod tests {
         let n = x.len();
         (0..n)
             .map(|k| {
-                x.iter().enumerate().fold(C64::new(0.0, 0.0), |acc, (j, &v)| {
-                    let a = -2.0 * std::f64::consts::PI * ((j * k) % n) as f64 / n as f64;
-                    acc + C64::new(a.cos(), a.sin()) * v
-                })
+                x.iter()
+                    .enumerate()
+                    .fold(C64::new(0.0, 0.0), |acc, (j, &v)| {
+                        let a = -2.0 * std::f64::consts::PI * ((j * k) % n) as f64 / n as f64;
+                        acc + C64::new(a.cos(), a.sin()) * v
+                    })
             })
             .collect()
     }
@@ -393,7 +395,10 @@ mod tests {
             let back = irfft(&got, n, &mut planner);
             assert_eq!(back.len(), n);
             for (j, (b, v)) in back.iter().zip(&x).enumerate() {
-                assert!((b - v).abs() < 1e-12 * (1.0 + v.abs()), "n {n} point {j}: {b} vs {v}");
+                assert!(
+                    (b - v).abs() < 1e-12 * (1.0 + v.abs()),
+                    "n {n} point {j}: {b} vs {v}"
+                );
             }
         }
     }

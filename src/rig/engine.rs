@@ -388,8 +388,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
         } else {
             0
         }
-        + (STEP_CHUNK
-            * (3 * std::mem::size_of::<ArmStep>() + 2 * std::mem::size_of::<RigStep>()))
+        + (STEP_CHUNK * (3 * std::mem::size_of::<ArmStep>() + 2 * std::mem::size_of::<RigStep>()))
             as u64;
     budget.check_bytes("the simulated trial", bytes)?;
 
@@ -469,8 +468,7 @@ pub fn run_within(spec: &SensorTrialSpec, budget: &Budget) -> Result<Trial, RigE
         let mut cached: Option<(ShaftState, SensorMotion)> = None;
         for (i, a) in arm_steps.iter().enumerate() {
             let step = first + i;
-            let need_motion =
-                motion_every_step || is_rig_sample(step) || is_logger_sample(step);
+            let need_motion = motion_every_step || is_rig_sample(step) || is_logger_sample(step);
             let mut repeat = false;
             let motion = if need_motion {
                 let sensor_phi = match def.mount {
