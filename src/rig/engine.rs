@@ -236,7 +236,7 @@ struct LoggerColumn {
 }
 
 /// Steps of the 300 Hz loop held per pass (three arm and two kinematics
-/// buffers of this many steps: about 2 MB, whatever the trial's length).
+/// buffers of this many steps: about 1.1 MB, whatever the trial's length).
 const STEP_CHUNK: usize = 2048;
 
 /// One step's time, arm (θ, its sine and cosine, ω and θ̈) and table
