@@ -16,6 +16,7 @@ pub mod macro_sources;
 pub mod memo;
 pub mod paper;
 pub mod plot;
+pub mod reference;
 pub mod rig;
 pub mod script;
 pub mod sweep;

@@ -91,6 +91,15 @@ pub mod sensors {
     /// 0.015 in gain and 0.016 s in delay.
     pub const SCHAEVITZ_INCLINOMETER_HZ: f64 = 0.5;
     pub const SCHAEVITZ_INCLINOMETER_DECAY_PER_S: f64 = 3.6;
+    /// The memo's Table 1 for the Schaevitz inclinometer on the pitching
+    /// table: (table frequency Hz, gain and delay s calculated by Eqs. 12
+    /// and 13, gain observed on the rig): "0.93, 0.79, 0.66 and 0.72, 0.67,
+    /// 0.61 s at 0.11, 0.21, 0.31 Hz (observed gains 0.94, 0.87, 0.79)".
+    pub const SCHAEVITZ_TABLE_1: [(f64, f64, f64, f64); 3] = [
+        (0.11, 0.93, 0.72, 0.94),
+        (0.21, 0.79, 0.67, 0.87),
+        (0.31, 0.66, 0.61, 0.79),
+    ];
     /// LSMP-2: "The natural frequency is 131 Hz. The damping ratio, 0.71".
     pub const LSMP2_HZ: f64 = 131.0;
     pub const LSMP2_DAMPING_RATIO: f64 = 0.71;

@@ -411,7 +411,13 @@ const FLOORS: &[&[&str]] = &[
     &["src/macro_sources.rs"],
     &["src/classic/"],
     &["src/script/"],
-    &["src/armfit.rs", "src/plot/", "src/frames/", "src/rig/"],
+    &[
+        "src/armfit.rs",
+        "src/plot/",
+        "src/frames/",
+        "src/rig/",
+        "src/reference/",
+    ],
     &["src/dsp/"],
     &["src/io/", "src/budget.rs", "src/memo.rs"],
 ];

@@ -387,13 +387,6 @@ fn a_sensor_file_sweeps_like_the_sensor_it_describes_and_an_imu_is_refused() {
         std::fs::read(by_name.join("bode.csv")).unwrap(),
         std::fs::read(by_file.join("bode.csv")).unwrap()
     );
-    // An IMU logs its channels itself: no recorded true input to sweep against.
-    let imu = concat!(env!("CARGO_MANIFEST_DIR"), "/sensors/mems_imu.toml");
-    refused(
-        &root.join("imu"),
-        &["--sensor-file", imu, "--table-hz", freqs],
-        &["no channel the sweep can measure"],
-    );
     refused(
         &root.join("chan"),
         &[
@@ -406,5 +399,261 @@ fn a_sensor_file_sweeps_like_the_sensor_it_describes_and_an_imu_is_refused() {
         ],
         &["--channel nope", "has no such channel"],
     );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// Writes a sensor file into `dir` and returns its path.
+fn sensor_file(dir: &Path, name: &str, text: &str) -> String {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+const MOUNTING: &str = r#"
+[mounting]
+on = "table"
+horiz = { offset_m = { starboard = -0.148, fore = 0.0, up = -0.005 } }
+vert = { offset_m = { starboard = -0.147, fore = 0.0, up = -0.112 } }
+"#;
+
+/// A channel of gain `k`, first-order lag `tau_s` and delay `delay_s`: the
+/// reading over its input at `f_hz` is k/(1 + iωτ)·e^{−iωd}, so its gain is
+/// k/√(1 + ω²τ²) and its phase −ωd − atan ωτ (degrees).
+fn lagged(k: f64, tau_s: f64, delay_s: f64, f_hz: f64) -> (f64, f64) {
+    let w = 2.0 * PI * f_hz;
+    (
+        k / (1.0 + w * w * tau_s * tau_s).sqrt(),
+        (-w * delay_s - (w * tau_s).atan()).to_degrees(),
+    )
+}
+
+/// Sweeps `channel` of `file` at `freqs` and checks each point's gain and
+/// phase against `lagged(k, tau, delay)`, and the model columns against it
+/// too (the model is the file's channel, the closed form is ours).
+fn sweep_against_closed_form(
+    out: &Path,
+    file: &str,
+    channel: &str,
+    freqs: &str,
+    (k, tau_s, delay_s): (f64, f64, f64),
+    (gain_tol, phase_tol_deg): (f64, f64),
+    label: &str,
+) {
+    let r = magic(&[
+        "sweep",
+        "--sensor-file",
+        file,
+        "--channel",
+        channel,
+        "--table-hz",
+        freqs,
+        "--points",
+        "1024",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = text(&r.stdout);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    assert!(stdout.contains(label), "{label} missing from: {stdout}");
+    let rows = read_bode(&out.join("bode.csv"));
+    assert_eq!(rows.len(), freqs.split(',').count());
+    for row in rows {
+        let f = row["freq_hz"];
+        let (gain, phase) = lagged(k, tau_s, delay_s, f);
+        assert!((row["model_gain"] - gain).abs() < 1e-5, "{f} Hz: {row:?}");
+        assert!(
+            (row["model_phase_deg"] - phase).abs() < 1e-3,
+            "{f} Hz: {row:?}"
+        );
+        assert!(
+            (row["gain"] / gain - 1.0).abs() < gain_tol,
+            "{f} Hz: gain {} against {gain}",
+            row["gain"]
+        );
+        assert!(
+            (row["phase_deg"] - phase).abs() < phase_tol_deg,
+            "{f} Hz: phase {} against {phase}",
+            row["phase_deg"]
+        );
+        let delay = -phase.to_radians() / (2.0 * PI * f);
+        assert!(
+            (row["delay_s"] - delay).abs() < phase_tol_deg.to_radians() / (2.0 * PI * f),
+            "{f} Hz: {row:?}"
+        );
+    }
+}
+
+#[test]
+fn a_rate_gyro_channel_sweeps_against_the_table_rate_to_its_scale_and_lag() {
+    let root = temp("gyro-channel");
+    // Read at 3 deg/s/V, true 3.3: the reading is 3/3.3 of the rate.
+    let file = sensor_file(
+        &root,
+        "ratex",
+        &format!(
+            r#"name = "ratex"
+description = "a rate gyro about right with a lag and a delay"
+{MOUNTING}
+[encoders]
+phi_calibration = "schinc"
+
+[[channels]]
+name = "rate"
+senses = "angular_rate"
+axis = [0.0, 1.0, 0.0]
+scale = {{ true = 3.3, nominal = 3.0, unit = "deg/s/V" }}
+dynamics = {{ kind = "first_order", tau = "80 ms", delay = "150 ms" }}
+record = {{ to = "rig", file = "rate.mg2", calibration = {{ offset_counts = 0.0, units_per_count = 0.007413, added = 0.0 }}, adc_noise = "0.02 deg/s", quantity = "rate about right" }}
+"#
+        ),
+    );
+    // At 0.4 Hz the lag and delay turn the phase by 30.1°; the encoders'
+    // rate and the reading share the Butterworth and the 3 Hz instants.
+    sweep_against_closed_form(
+        &root.join("out"),
+        &file,
+        "rate",
+        "0.1,0.4",
+        (3.0 / 3.3, 0.080, 0.150),
+        (0.002, 0.2),
+        "ratex rate.mg2 against the encoders' table rate",
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_logged_accelerometer_sweeps_against_accs_to_its_scale_and_lag() {
+    let root = temp("logged-acc");
+    // A digital part of 0.060 mg a count read at 0.061: the reading is
+    // 61/60 of the specific force; 100 Hz logger, its clock 0.37 s ahead.
+    let file = sensor_file(
+        &root,
+        "accx",
+        &format!(
+            r#"name = "accx"
+description = "a logged accelerometer along forward with a lag and a delay"
+{MOUNTING}
+[encoders]
+phi_calibration = "schinc"
+
+[logger]
+file = "acc.csv"
+rate_hz = 100
+bits = 16
+clock_offset_s = 0.37
+time_column = "t"
+
+[[channels]]
+name = "ax"
+senses = "specific_force"
+axis = [1.0, 0.0, 0.0]
+scale = {{ true = 0.060, nominal = 0.061, unit = "mg/LSB" }}
+dynamics = {{ kind = "first_order", tau = "50 ms", delay = "100 ms" }}
+vrw = "0.05 m/s/sqrt(h)"
+record = {{ to = "logger", quantity = "specific force, forward" }}
+"#
+        ),
+    );
+    sweep_against_closed_form(
+        &root.join("out"),
+        &file,
+        "ax",
+        "0.1,0.4",
+        (61.0 / 60.0, 0.050, 0.100),
+        (0.002, 0.2),
+        "accx acc.csv:ax against the encoders' specific force (accs)",
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_channel_the_table_cannot_drive_is_refused_naming_it_and_the_table() {
+    let root = temp("undriven");
+    let imu = concat!(env!("CARGO_MANIFEST_DIR"), "/sensors/mems_imu.toml");
+    let freqs = "0.1,0.3";
+    // The pitching table turns the case about right: a yaw gyro sees nothing,
+    // a down accelerometer −g cos φ at twice the drive's frequency.
+    refused(
+        &root.join("gz"),
+        &["--sensor-file", imu, "--channel", "gz", "--table-hz", freqs],
+        &[
+            "--channel gz",
+            "the vert table",
+            "does not move its reading",
+            "--table horiz",
+        ],
+    );
+    refused(
+        &root.join("az"),
+        &["--sensor-file", imu, "--channel", "az", "--table-hz", freqs],
+        &["--channel az", "the vert table", "other harmonics"],
+    );
+    // The yawing table does not pitch: the IMU's forward gyro and the
+    // inclinometer's pitch are still.
+    refused(
+        &root.join("gx"),
+        &[
+            "--sensor-file",
+            imu,
+            "--channel",
+            "gx",
+            "--table",
+            "horiz",
+            "--table-hz",
+            freqs,
+        ],
+        &["--channel gx", "the horiz table", "--table vert"],
+    );
+    // A file whose only channel is a yaw gyro: none to choose by default.
+    let fog = sensor_file(
+        &root,
+        "fog",
+        &format!(
+            r#"name = "fog"
+description = "a gyro about down"
+{MOUNTING}
+[encoders]
+phi_calibration = "watson"
+
+[logger]
+file = "fog.csv"
+rate_hz = 100
+bits = 24
+clock_offset_s = 0.0
+time_column = "t"
+
+[[channels]]
+name = "rate"
+senses = "angular_rate"
+axis = [0.0, 0.0, 1.0]
+record = {{ to = "logger", full_scale = "500 deg/s", quantity = "rate about down" }}
+"#
+        ),
+    );
+    refused(
+        &root.join("inc"),
+        &["--sensor-file", &fog, "--table-hz", freqs],
+        &["--table vert", "drives none of its channels (rate)"],
+    );
+    // An encoder-referenced channel with the arm turning is refused.
+    refused(
+        &root.join("arm"),
+        &[
+            "--sensor-file",
+            imu,
+            "--channel",
+            "gy",
+            "--arm-hz",
+            "0.2",
+            "--table-hz",
+            freqs,
+        ],
+        &["--arm-hz 0.2", "channel gy", "arm still"],
+    );
+    for name in ["gz", "az", "gx", "inc", "arm"] {
+        assert!(!root.join(name).join("bode.csv").exists());
+        assert!(!root.join(name).join("f0.100").exists(), "{name}");
+    }
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -6,10 +6,10 @@
 //! reading's mean offset (the bias); per static record, the residual for
 //! the Allan deviation.
 
-use super::lsq::LsqFit;
 use super::options::CharacteriseError;
-use super::recording::{Recording, Series};
-use super::reference::{expected, harmonic_fit, sensed, sensed_vector, CaseState, RigModel};
+use crate::reference::lsq::LsqFit;
+use crate::reference::model::{expected, harmonic_fit, sensed, sensed_vector, CaseState, RigModel};
+use crate::reference::recording::{Recording, Series};
 use crate::rig::channel::ChannelDef;
 use crate::rig::sensor_file::column;
 use crate::rig::TableKind;
@@ -96,7 +96,7 @@ pub fn measure(
             Some(s) if !series.filtered && s.len() == series.values.len() => {
                 Ok(s.iter().map(value).collect())
             }
-            _ => expected(model, rec, series, value),
+            _ => Ok(expected(model, rec, series, value)?),
         }
     };
     let mut out = TrialMeasures::default();

@@ -22,21 +22,18 @@
 //! flow is here.
 
 pub mod estimate;
-pub mod lsq;
 pub mod options;
 pub mod plan;
-pub mod recording;
-pub mod reference;
 pub mod sheet;
 pub mod uncertainty;
 
 pub use options::{CharacteriseError, CharacteriseOptions, TableChoice};
 pub use uncertainty::Quantity;
 
+pub use crate::reference::nominal_view;
+use crate::reference::{Recording, RigModel};
 use estimate::{measure, TrialMeasures};
 use rayon::prelude::*;
-use recording::Recording;
-use reference::RigModel;
 use std::f64::consts::TAU;
 use std::path::Path;
 
@@ -68,74 +65,10 @@ pub struct Characterisation {
     pub simulated: Vec<(String, crate::rig::Trial)>,
 }
 
-/// The file as its nominal description: each channel's sense axis as
-/// written (its `misalignment` not applied) and its scale's `true` set to
-/// its `nominal`, so nothing the measurement uses comes from the sensor's
-/// true parameters. A file whose `true =` values were deleted is read with
-/// the nominal in their place.
-pub fn nominal_view(text: &str, path: &str) -> Result<crate::rig::SensorDef, CharacteriseError> {
-    let parsed = crate::rig::SensorDef::parse(text, path).or_else(|first| {
-        let patched: String = text
-            .lines()
-            .map(|line| patch_scale_line(line).unwrap_or_else(|| line.to_string()) + "\n")
-            .collect();
-        crate::rig::SensorDef::parse(&patched, path).map_err(|_| first)
-    });
-    let mut def = parsed.map_err(|e| CharacteriseError::Input(e.to_string()))?;
-    let doc: toml::Table = text
-        .parse()
-        .map_err(|e| CharacteriseError::Input(format!("{path}: {e}")))?;
-    let raw = doc.get("channels").and_then(|v| v.as_array());
-    for (i, ch) in def.channels.iter_mut().enumerate() {
-        if let Some(s) = ch.scale.as_mut() {
-            s.true_value = s.nominal;
-        }
-        if ch.misalignment_rad != 0.0 {
-            let axis = raw.and_then(|r| r.get(i)).and_then(|c| c.get("axis"));
-            let vec = |v: Option<&toml::Value>| -> Option<nalgebra::Vector3<f64>> {
-                let a = v?.as_array()?;
-                let x: Vec<f64> = a
-                    .iter()
-                    .map(|e| e.as_float().or_else(|| e.as_integer().map(|i| i as f64)))
-                    .collect::<Option<_>>()?;
-                (x.len() == 3).then(|| nalgebra::Vector3::new(x[0], x[1], x[2]).normalize())
-            };
-            let written = match axis {
-                Some(toml::Value::Table(t)) => vec(t.get("horiz")).zip(vec(t.get("vert"))),
-                other => vec(other).map(|a| (a, a)),
-            };
-            let (h, v) = written.ok_or_else(|| {
-                CharacteriseError::Input(format!(
-                    "{path}: channel {}: its axis cannot be read",
-                    ch.name
-                ))
-            })?;
-            ch.axis = [h, v];
-            ch.misalignment_rad = 0.0;
-        }
-    }
-    Ok(def)
-}
-
-/// `scale = { nominal = X, … }` without `true`: `true = X` added.
-fn patch_scale_line(line: &str) -> Option<String> {
-    let t = line.trim_start();
-    if !t.starts_with("scale") || line.contains("true") {
-        return None;
-    }
-    let brace = line.find('{')?;
-    let rest = &line[line.find("nominal")?..];
-    let value = rest.split('=').nth(1)?.split([',', '}']).next()?.trim();
-    Some(format!(
-        "{} true = {value},{}",
-        &line[..=brace],
-        &line[brace + 1..]
-    ))
-}
-
 /// Runs the characterisation (nothing written: see [`write`]).
 pub fn run(options: &CharacteriseOptions) -> Result<Characterisation, CharacteriseError> {
-    let nominal = nominal_view(&options.sensor_text, &options.sensor_path)?;
+    let nominal = nominal_view(&options.sensor_text, &options.sensor_path)
+        .map_err(|e| CharacteriseError::Input(e.to_string()))?;
     if options.jobs > crate::batch::MAX_JOBS {
         return Err(CharacteriseError::Input(format!(
             "--jobs {}: at most {}",
@@ -184,7 +117,7 @@ pub fn run(options: &CharacteriseOptions) -> Result<Characterisation, Characteri
             options
                 .trials
                 .par_iter()
-                .map(|dir| Recording::read(dir, &nominal))
+                .map(|dir| Ok(Recording::read(dir, &nominal)?))
                 .collect()
         });
         (recs.into_iter().collect::<Result<Vec<_>, _>>()?, Vec::new())

@@ -99,3 +99,15 @@ impl Programme {
         }
     }
 }
+
+impl From<crate::reference::ReferenceError> for CharacteriseError {
+    fn from(e: crate::reference::ReferenceError) -> Self {
+        use crate::reference::ReferenceError as R;
+        match e {
+            R::Input(m) => CharacteriseError::Input(m),
+            R::Trial(m) => CharacteriseError::Trial(m),
+            R::Rig(e) => CharacteriseError::Rig(e),
+            R::Io(e) => CharacteriseError::Io(e),
+        }
+    }
+}

@@ -74,6 +74,10 @@ fn bode_figure(ch: &ChannelSheet, sensor: &str) -> Option<crate::plot::BodeData>
         .iter()
         .map(|f| -(poly(&fit.delay_poly, (TAU * f).powi(2)) * TAU * f).to_degrees())
         .collect();
+    let model_delay_ms: Vec<f64> = model_hz
+        .iter()
+        .map(|f| poly(&fit.delay_poly, (TAU * f).powi(2)) * 1e3)
+        .collect();
     Some(crate::plot::BodeData {
         title: format!("{sensor} {}: gain and phase against the encoders' input", ch.name),
         caption: format!(
@@ -89,6 +93,12 @@ fn bode_figure(ch: &ChannelSheet, sensor: &str) -> Option<crate::plot::BodeData>
         model_gain,
         model_phase_deg,
         marker: None,
+        measured_delay_ms: pts
+            .iter()
+            .map(|p| -p.gain.arg() / (TAU * p.freq_hz) * 1e3)
+            .collect(),
+        model_delay_ms,
+        references: Vec::new(),
     })
 }
 

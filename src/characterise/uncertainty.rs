@@ -12,7 +12,7 @@
 //!   (σ²(τ) = N²/τ + F²), and the error is their scatter over √segments.
 
 use super::estimate::{BodeMeasure, OffsetMeasure, PickupMeasure};
-use super::lsq::weighted_lsq;
+use crate::reference::lsq::weighted_lsq;
 use std::f64::consts::TAU;
 
 /// One estimate: value, standard error, unit and how.

@@ -19,11 +19,12 @@ pub struct SweepArgs {
     /// A sensor description file (docs/sensor-file.md) in place of --sensor.
     #[arg(long, value_name = "FILE")]
     pub sensor_file: Option<PathBuf>,
-    /// With --sensor-file: the channel to measure (default: the first one
-    /// recorded through the data system that reads pitch).
+    /// With --sensor-file: the channel to measure, of any kind, recorded by
+    /// the rig or by the sensor's logger (default: the first one the table
+    /// drives).
     #[arg(long, requires = "sensor_file")]
     pub channel: Option<String>,
-    /// The table: vert (pitching), where the true input is the table angle.
+    /// The table: vert (pitching) or, for a sensor file's channel, horiz (yawing).
     #[arg(long, default_value = "vert")]
     pub table: TableKind,
     /// Table frequencies, Hz, separated by commas (each in 0..=1.4); default
@@ -62,9 +63,11 @@ pub fn sweep(args: SweepArgs) -> CliResult {
     match (&args.sensor, &args.sensor_file) {
         (Some(kind), _) => run_sweep(&MemoSensor::new(*kind, args.table)?, &args),
         (None, Some(path)) => {
-            let def = crate::rig::sensor_file::SensorDef::read(path)?;
+            let text =
+                crate::io::open::read_text(path, crate::rig::sensor_file::MAX_SENSOR_FILE_BYTES)
+                    .map_err(|e| e.to_string())?;
             let sensor = FileSensor::new(
-                def,
+                &text,
                 path.display().to_string(),
                 args.table,
                 args.channel.as_deref(),

@@ -19,7 +19,7 @@ mod style;
 pub mod text;
 
 pub use axis::format_tick;
-pub use bode::{BodeData, BODE_SIZE};
+pub use bode::{BodeData, BodeReference, BODE_SIZE, BODE_SIZE_WITH_DELAY};
 pub use error::PlotError;
 pub use figure::{
     cycle_colour, named_colour, Axis, AxisSide, DelayBar, Figure, Note, RefLine, Rgb, Scale,

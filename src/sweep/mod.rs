@@ -219,6 +219,63 @@ mod tests {
     }
 
     #[test]
+    fn the_bode_figure_plots_the_measured_table_and_the_memos_table_1() {
+        let sensor =
+            MemoSensor::new(crate::rig::SensorKind::Schinc, crate::rig::TableKind::Vert).unwrap();
+        let points: Vec<BodePoint> = [(0.11, 0.95, -30.0), (0.21, 0.86, -52.0), (0.31, 0.8, -70.0)]
+            .iter()
+            .map(|&(f, g, ph): &(f64, f64, f64)| BodePoint {
+                freq_hz: f,
+                gain: g,
+                phase_deg: ph,
+                delay_s: -ph.to_radians() / (2.0 * PI * f),
+                model: sensor.model_response(f),
+            })
+            .collect();
+        let sweep = Sweep {
+            label: sensor.label(),
+            model_label: sensor.model_label(),
+            points: points.clone(),
+            nyquist_hz: 1.5,
+            trials: vec![],
+        };
+        let d = bode_data(&sensor, &sweep);
+        // The plotted points are bode.csv's rows, the delay in ms.
+        assert_eq!(d.measured_hz, [0.11, 0.21, 0.31]);
+        assert_eq!(d.measured_gain, [0.95, 0.86, 0.8]);
+        assert_eq!(d.measured_phase_deg, [-30.0, -52.0, -70.0]);
+        for (ms, p) in d.measured_delay_ms.iter().zip(&points) {
+            assert_eq!(*ms, p.delay_s * 1e3);
+        }
+        // 30° at 0.11 Hz is 757.6 ms.
+        assert!((d.measured_delay_ms[0] - 30.0 / 360.0 / 0.11 * 1e3).abs() < 1e-9);
+        for ((f, ms), h) in d
+            .model_hz
+            .iter()
+            .zip(&d.model_delay_ms)
+            .zip(&d.model_phase_deg)
+        {
+            assert!((ms + h.to_radians() / (2.0 * PI * f) * 1e3).abs() < 1e-9);
+        }
+        // The memo's Table 1: calculated gains and delays, observed gains.
+        assert_eq!(d.references.len(), 2);
+        assert_eq!(d.references[0].hz, [0.11, 0.21, 0.31]);
+        assert_eq!(d.references[0].gain, [0.93, 0.79, 0.66]);
+        assert_eq!(d.references[0].delay_ms, [720.0, 670.0, 610.0]);
+        assert_eq!(d.references[1].gain, [0.94, 0.87, 0.79]);
+        assert!(d.references[1].delay_ms.is_empty());
+        let panels = d.panels();
+        assert_eq!(panels.len(), 3);
+        assert_eq!(panels[2].series[1].y, d.measured_delay_ms);
+        assert_eq!(panels[2].series[2].y, [720.0, 670.0, 610.0]);
+        assert_eq!(panels[0].series[3].y, [0.94, 0.87, 0.79]);
+        // Another sensor has no table to overlay.
+        let humino =
+            MemoSensor::new(crate::rig::SensorKind::Humino, crate::rig::TableKind::Vert).unwrap();
+        assert!(bode_data(&humino, &sweep).references.is_empty());
+    }
+
+    #[test]
     fn phases_wrap_into_the_half_open_circle() {
         assert_eq!(wrap_deg(190.0), -170.0);
         assert_eq!(wrap_deg(-180.0), 180.0);

@@ -118,7 +118,7 @@ pub fn check(sensor: &dyn SweepSensor, options: &SweepOptions) -> Result<Vec<Pat
         .budget
         .check_bytes(
             &format!("{workers} trials of {} points held at once", options.points),
-            workers * options.points as u64 * BYTES_PER_POINT,
+            workers * options.points as u64 * sensor.samples_per_point() * BYTES_PER_POINT,
         )
         .map_err(|e| format!("{e}; give fewer --points or --jobs"))?;
 

@@ -57,7 +57,9 @@ pub fn table_text(sweep: &Sweep) -> String {
     out
 }
 
-/// The Bode figure's data: the points, and the model drawn from half the
+/// The Bode figure's data: the points (gain, phase and delay, the delay in
+/// ms as bode.csv's `delay_s` × 1000), the sensor's reference points (the
+/// memo's Table 1 for the Schaevitz), and the model drawn from half the
 /// lowest frequency to twice the highest, or on to 1.5 × a resonance within
 /// a decade of the points (the Humphrey's 3.2 Hz), with the Nyquist
 /// frequency marked when the curve passes it.
@@ -83,11 +85,17 @@ pub fn bode_data(sensor: &dyn SweepSensor, sweep: &Sweep) -> crate::plot::BodeDa
             ),
         )
     });
+    let references = sensor.references();
     crate::plot::BodeData {
         title: format!("Bode sweep: {}", sweep.label),
         caption: format!(
-            "{} table frequencies, one simulated trial each; gain and phase from sine fits at the drive frequency.",
-            fs.len()
+            "{} table frequencies, one simulated trial each; gain and phase from sine fits at the drive frequency, delay = −phase/(2πf).{}",
+            fs.len(),
+            if references.is_empty() {
+                ""
+            } else {
+                " Dots: the memo's values, not measured here."
+            }
         ),
         measured_label: "measured (sine fits)".into(),
         measured_gain: sweep.points.iter().map(|p| p.gain).collect(),
@@ -96,8 +104,15 @@ pub fn bode_data(sensor: &dyn SweepSensor, sweep: &Sweep) -> crate::plot::BodeDa
         model_label: sweep.model_label.clone(),
         model_gain: model.iter().map(|h| h.norm()).collect(),
         model_phase_deg: model.iter().map(|h| h.arg().to_degrees()).collect(),
+        measured_delay_ms: sweep.points.iter().map(|p| p.delay_s * 1e3).collect(),
+        model_delay_ms: model
+            .iter()
+            .zip(&model_hz)
+            .map(|(h, f)| -h.arg() / (2.0 * std::f64::consts::PI * f) * 1e3 + 0.0)
+            .collect(),
         model_hz,
         marker,
+        references,
     }
 }
 

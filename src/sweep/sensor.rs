@@ -36,6 +36,15 @@ pub trait SweepSensor: Sync {
     fn resonance_hz(&self) -> Option<f64> {
         None
     }
+    /// Points from elsewhere drawn over the measured ones (the memo's table).
+    fn references(&self) -> Vec<crate::plot::BodeReference> {
+        Vec::new()
+    }
+    /// Samples a trial holds per 3 Hz point (a fast logger holds more), for
+    /// the memory check.
+    fn samples_per_point(&self) -> u64 {
+        1
+    }
 }
 
 /// One of the memo's sensors, as `--sensor NAME` names it.
@@ -126,70 +135,132 @@ impl SweepSensor for MemoSensor {
     fn resonance_hz(&self) -> Option<f64> {
         self.dynamics.map(|osc| osc.natural_rad_s / (2.0 * PI))
     }
+
+    fn references(&self) -> Vec<crate::plot::BodeReference> {
+        if self.kind != SensorKind::Schinc {
+            return Vec::new();
+        }
+        // The memo's Table 1: Eqs. 12 and 13 calculated at its three
+        // frequencies, and the gains it observed on the rig (it printed no
+        // observed delays).
+        let t = crate::memo::sensors::SCHAEVITZ_TABLE_1;
+        vec![
+            crate::plot::BodeReference {
+                label: "memo Table 1, calculated (Eqs. 12, 13)".into(),
+                hz: t.iter().map(|r| r.0).collect(),
+                gain: t.iter().map(|r| r.1).collect(),
+                delay_ms: t.iter().map(|r| r.2 * 1e3).collect(),
+            },
+            crate::plot::BodeReference {
+                label: "memo Table 1, observed on the rig".into(),
+                hz: t.iter().map(|r| r.0).collect(),
+                gain: t.iter().map(|r| r.3).collect(),
+                delay_ms: Vec::new(),
+            },
+        ]
+    }
 }
 
-/// A channel of a sensor description file (`--sensor-file`): one recorded
-/// through the rig's data system that reads the pitch the pitching table
-/// gives it (a pendulum's angle, or a gyro platform's pitch pickoff), so
-/// that, as for the memo's sensors, its true input is `phi.mg2`.
+/// A channel of a sensor description file (`--sensor-file`), of any kind
+/// and recorded either way (the rig's data system or the sensor's logger).
+/// A channel that reads pitch through the data system on the pitching
+/// table (a pendulum's angle, a gyro platform's pitch pickoff) is measured
+/// against `phi.mg2`, as the memo's sensors are; every other against what
+/// the rig's encoders say it should read (`crate::reference`: the table
+/// rate for a rate gyro, `accs`'s specific force for an accelerometer),
+/// with the file's nominal axis and at the channel's own instants.
 #[derive(Debug, Clone)]
 pub struct FileSensor {
+    /// The file as written: the twin simulates it, the model is its channel's.
     sensor: rig::sensor_file::SensorDef,
+    /// The file as its datasheet (no `true =`, no misalignment): what the
+    /// expected reading is computed from.
+    nominal: rig::sensor_file::SensorDef,
     path: String,
     channel: rig::channel::ChannelDef,
-    file: String,
+    table: TableKind,
+    input: FileInput,
+}
+
+/// What a file's channel is measured against.
+#[derive(Debug, Clone, PartialEq)]
+enum FileInput {
+    /// The recorded table angle (`phi.mg2`), the reading being `file`.
+    TableAngle { file: String },
+    /// The encoders' expected reading (`crate::reference::expected`).
+    Encoders,
 }
 
 impl FileSensor {
-    /// `channel` names one of the file's channels; by default the first
-    /// that the sweep can measure.
+    /// `text` is the file's contents, `path` its name for messages;
+    /// `channel` names one of its channels, by default the first that the
+    /// table drives.
     pub fn new(
-        sensor: rig::sensor_file::SensorDef,
+        text: &str,
         path: String,
         table: TableKind,
         channel: Option<&str>,
     ) -> Result<Self, String> {
-        use rig::channel::{Recording, Senses};
-        if table != TableKind::Vert {
-            return Err(format!(
-                "--sensor-file {path} --table {table}: the sweep drives the pitching table (--table vert), whose angle is the true input"
-            ));
-        }
-        let measurable = |c: &rig::channel::ChannelDef| {
-            matches!(c.senses, Senses::PendulumAngle | Senses::PlatformPitch)
-                && matches!(c.recording, Recording::Rig { .. })
+        let sensor = rig::sensor_file::SensorDef::parse(text, &path).map_err(|e| e.to_string())?;
+        let nominal = crate::reference::nominal_view(text, &path).map_err(|e| e.to_string())?;
+        // The probe drives the table at a mid-band frequency; which of the
+        // reading's harmonics the drive reaches does not depend on it.
+        let probe = |c: &rig::channel::ChannelDef| {
+            crate::reference::drive_probe(&nominal, c, table, 0.2, 20.0)
         };
-        let chosen = match channel {
+        let index = match channel {
             Some(name) => {
-                let c = sensor.channel(name).ok_or_else(|| {
-                    let names: Vec<&str> = sensor.channels.iter().map(|c| c.name.as_str()).collect();
-                    format!(
-                        "--channel {name}: {path} has no such channel (it has {})",
-                        names.join(", ")
-                    )
-                })?;
-                if !measurable(c) {
-                    return Err(format!(
-                        "--channel {name}: the sweep measures a channel recorded through the rig's data system that reads pitch (pendulum_angle or platform_pitch), against phi.mg2; {name} is not one"
-                    ));
+                let i = sensor
+                    .channels
+                    .iter()
+                    .position(|c| c.name == name)
+                    .ok_or_else(|| {
+                        let names: Vec<&str> =
+                            sensor.channels.iter().map(|c| c.name.as_str()).collect();
+                        format!(
+                            "--channel {name}: {path} has no such channel (it has {})",
+                            names.join(", ")
+                        )
+                    })?;
+                let p = probe(&nominal.channels[i]);
+                if !p.excited() {
+                    return Err(unexcited_message(&nominal.channels[i], table, &p));
                 }
-                c
+                i
             }
-            None => sensor.channels.iter().find(|c| measurable(c)).ok_or_else(|| {
-                format!(
-                    "--sensor-file {path}: no channel the sweep can measure (one recorded through the rig's data system that reads pitch: pendulum_angle or platform_pitch); a logged IMU's channels have no recorded true input"
-                )
-            })?,
+            None => nominal
+                .channels
+                .iter()
+                .position(|c| probe(c).excited())
+                .ok_or_else(|| {
+                    format!(
+                        "--sensor-file {path} --table {table}: the table drives none of its channels ({}); try the other --table",
+                        nominal
+                            .channels
+                            .iter()
+                            .map(|c| c.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                })?,
         };
-        let file = match &chosen.recording {
-            Recording::Rig { file, .. } => file.clone(),
-            Recording::Logger { .. } => unreachable!("measurable channels are rig-recorded"),
+        let chosen = &sensor.channels[index];
+        use rig::channel::{Recording, Senses};
+        let input = match (&chosen.recording, chosen.senses, table) {
+            (
+                Recording::Rig { file, .. },
+                Senses::PendulumAngle | Senses::PlatformPitch,
+                TableKind::Vert,
+            ) => FileInput::TableAngle { file: file.clone() },
+            _ => FileInput::Encoders,
         };
         Ok(FileSensor {
             channel: chosen.clone(),
             sensor,
+            nominal,
             path,
-            file,
+            table,
+            input,
         })
     }
 
@@ -201,20 +272,88 @@ impl FileSensor {
             seed: options.seed,
             ..rig::engine::SensorTrialSpec::new(
                 self.sensor.clone(),
-                TableKind::Vert,
+                self.table,
                 options.arm_hz,
                 table_hz,
             )
         }
     }
+
+    /// Where the reading is, for the label: a `.mg2` file or `LOG:column`.
+    fn reading_name(&self) -> String {
+        match &self.channel.recording {
+            rig::channel::Recording::Rig { file, .. } => file.clone(),
+            rig::channel::Recording::Logger { .. } => format!(
+                "{}:{}",
+                self.sensor
+                    .logger
+                    .as_ref()
+                    .map_or("logger", |l| l.file.as_str()),
+                self.channel.name
+            ),
+        }
+    }
+}
+
+/// Why the table cannot drive a channel: it names the channel, the table
+/// and what the drive does to it.
+fn unexcited_message(
+    ch: &rig::channel::ChannelDef,
+    table: TableKind,
+    p: &crate::reference::DriveProbe,
+) -> String {
+    let other = match table {
+        TableKind::Vert => "horiz",
+        TableKind::Horiz => "vert",
+    };
+    let what = if p.swing <= 1e-6 * (p.mean.abs() + 1.0) {
+        "does not move its reading".to_string()
+    } else {
+        format!(
+            "moves its reading mostly at other harmonics of the drive (fundamental {:.3e}, swing {:.3e} {})",
+            p.fundamental,
+            p.swing,
+            ch.senses.units()
+        )
+    };
+    format!(
+        "--channel {}: the {} table ({}) {what}, so there is nothing to sweep against; try --table {other}",
+        ch.name,
+        table,
+        match table {
+            TableKind::Vert => "pitching, about the case's right axis",
+            TableKind::Horiz => "yawing, about the case's down axis",
+        }
+    )
 }
 
 impl SweepSensor for FileSensor {
     fn label(&self) -> String {
-        format!("{} {} against phi.mg2", self.sensor.name, self.file)
+        match &self.input {
+            FileInput::TableAngle { file } => {
+                format!("{} {file} against phi.mg2", self.sensor.name)
+            }
+            FileInput::Encoders => format!(
+                "{} {} against the encoders' {}",
+                self.sensor.name,
+                self.reading_name(),
+                match self.channel.senses {
+                    rig::channel::Senses::AngularRate => "table rate",
+                    rig::channel::Senses::SpecificForce | rig::channel::Senses::PlatformForce =>
+                        "specific force (accs)",
+                    _ => "table angle",
+                }
+            ),
+        }
     }
 
     fn check(&self, table_hz: f64, options: &SweepOptions) -> Result<(), String> {
+        if self.input == FileInput::Encoders && options.arm_hz != 0.0 {
+            return Err(format!(
+                "--arm-hz {}: channel {} is measured against what the encoders say it reads with the arm still; sweep it with --arm-hz 0",
+                options.arm_hz, self.channel.name
+            ));
+        }
         check_spec(|f| self.spec(f, options).validate(), table_hz)
     }
 
@@ -223,10 +362,36 @@ impl SweepSensor for FileSensor {
     }
 
     fn signals(&self, trial: &Trial) -> Result<(Signal, Signal), String> {
-        Ok((
-            data_system_signal(trial, &self.file)?,
-            data_system_signal(trial, "phi.mg2")?,
-        ))
+        if let FileInput::TableAngle { file } = &self.input {
+            return Ok((
+                data_system_signal(trial, file)?,
+                data_system_signal(trial, "phi.mg2")?,
+            ));
+        }
+        use crate::reference::{expected, sensed, Recording, RigModel};
+        let name = &self.channel.name;
+        // Read as a measurement reads a folder: trial.toml's spec, data
+        // system and calibrations, the encoders and the channels, never the
+        // twin's truth.
+        let rec = Recording::from_trial(name, trial, &self.nominal).map_err(|e| e.to_string())?;
+        let model = RigModel::new(&rec, &self.nominal).map_err(|e| e.to_string())?;
+        let series = rec
+            .channels
+            .get(name)
+            .ok_or_else(|| format!("the trial has no recording of channel {name}"))?;
+        let ch = self
+            .nominal
+            .channel(name)
+            .ok_or_else(|| format!("the nominal view has no channel {name}"))?;
+        let axis = ch.axis[rig::sensor_file::column(self.table)];
+        let input =
+            expected(&model, &rec, series, &|s| sensed(ch, &axis, s)).map_err(|e| e.to_string())?;
+        let signal = |values: Vec<f64>| Signal {
+            values,
+            sample_hz: series.rate_hz,
+            start_s: series.start_s,
+        };
+        Ok((signal(series.values.clone()), signal(input)))
     }
 
     fn model_response(&self, f_hz: f64) -> Complex<f64> {
@@ -263,6 +428,14 @@ impl SweepSensor for FileSensor {
         match &self.channel.dynamics.lag {
             rig::channel::Lag::SecondOrder(osc) => Some(osc.natural_rad_s / (2.0 * PI)),
             _ => None,
+        }
+    }
+
+    fn samples_per_point(&self) -> u64 {
+        // A logger's rows are held beside the 3 Hz channels, as text and as numbers.
+        match &self.sensor.logger {
+            Some(l) => 1 + (l.rate_hz / crate::memo::SAMPLE_HZ).ceil() as u64,
+            None => 1,
         }
     }
 }

@@ -9,8 +9,8 @@
 //! the job of the memo's macro `accs`, for the arm still.
 
 use super::lsq::{lsq, LsqFit};
-use super::options::CharacteriseError;
 use super::recording::{Recording, Series};
+use super::ReferenceError;
 use crate::dsp::butterworth::LowPass;
 use crate::rig::channel::{body_to_frd, ChannelDef, Senses};
 use crate::rig::incidental::IncidentalMotion;
@@ -56,7 +56,7 @@ impl TableAngle {
     /// through the data system's filter from the start of its pre-roll
     /// and sampled as the rig samples, so the coefficients are those of
     /// the unfiltered angle.
-    pub fn fit(rec: &Recording) -> Result<TableAngle, CharacteriseError> {
+    pub fn fit(rec: &Recording) -> Result<TableAngle, ReferenceError> {
         let n = rec.phi_deg.len();
         if rec.table_hz == 0.0 {
             let mean = rec.phi_deg.iter().sum::<f64>() / n as f64;
@@ -78,7 +78,7 @@ impl TableAngle {
             for phase in [0.0, -std::f64::consts::FRAC_PI_2] {
                 // cos(kωt + phase): phase −π/2 is sin.
                 let mut filter = LowPass::new(ds.filter_order, ds.filter_corner_hz, ds.internal_hz)
-                    .map_err(|e| CharacteriseError::Input(e.to_string()))?;
+                    .map_err(|e| ReferenceError::Input(e.to_string()))?;
                 let mut col = Vec::with_capacity(n);
                 for step in 0..total {
                     let t = (step as f64 - preroll as f64) / ds.internal_hz;
@@ -92,7 +92,7 @@ impl TableAngle {
         }
         let y: Vec<f64> = rec.phi_deg.iter().map(|d| d.to_radians()).collect();
         let fit = lsq(&columns, &y).ok_or_else(|| {
-            CharacteriseError::Trial(format!("{}: phi.mg2 cannot be fitted", rec.name))
+            ReferenceError::Trial(format!("{}: phi.mg2 cannot be fitted", rec.name))
         })?;
         let cos = (0..TABLE_HARMONICS).map(|k| fit.coef[1 + 2 * k]).collect();
         let sin = (0..TABLE_HARMONICS).map(|k| fit.coef[2 + 2 * k]).collect();
@@ -136,28 +136,44 @@ pub struct RigModel {
 }
 
 impl RigModel {
-    pub fn new(rec: &Recording, sensor: &SensorDef) -> Result<RigModel, CharacteriseError> {
-        let placement = sensor.placement(rec.table);
+    pub fn new(rec: &Recording, sensor: &SensorDef) -> Result<RigModel, ReferenceError> {
+        Ok(Self::with_angle(
+            rec.table,
+            rec.theta_deg,
+            TableAngle::fit(rec)?,
+            sensor,
+        ))
+    }
+
+    /// The rig holding `sensor` on `table`, the arm still at `theta_deg`,
+    /// the table moving as `table_angle` says.
+    pub fn with_angle(
+        table: TableKind,
+        theta_deg: f64,
+        table_angle: TableAngle,
+        sensor: &SensorDef,
+    ) -> RigModel {
+        let placement = sensor.placement(table);
         // The bracket's incidental motion is the rig's (Table 1), the same
         // for every small sensor; the offsets are the file's.
-        let base = IncidentalMotion::for_setup(rec.table, SensorKind::Watson);
+        let base = IncidentalMotion::for_setup(table, SensorKind::Watson);
         let incidental = IncidentalMotion {
             rx_m: -placement.offset_m[0],
             fore_m: placement.offset_m[1],
             rz_m: placement.offset_m[2],
             ..base
         };
-        Ok(RigModel {
+        RigModel {
             geometry: RigGeometry {
                 radius_m: crate::memo::ARM_RADIUS_M,
                 incidental,
-                table: rec.table,
+                table,
             },
-            theta_rad: rec.theta_deg.to_radians(),
-            table: TableAngle::fit(rec)?,
+            theta_rad: theta_deg.to_radians(),
+            table: table_angle,
             mount: sensor.mount,
             orientation: placement.orientation,
-        })
+        }
     }
 
     pub fn table_angle(&self) -> &TableAngle {
@@ -233,7 +249,7 @@ pub fn expected(
     rec: &Recording,
     series: &Series,
     value: &dyn Fn(&CaseState) -> f64,
-) -> Result<Vec<f64>, CharacteriseError> {
+) -> Result<Vec<f64>, ReferenceError> {
     let n = series.values.len();
     if !series.filtered {
         return Ok((0..n)
@@ -245,7 +261,7 @@ pub fn expected(
     let preroll = (ds.preroll_s * ds.internal_hz).round() as usize;
     let total = preroll + (n - 1) * substeps + 1;
     let mut filter = LowPass::new(ds.filter_order, ds.filter_corner_hz, ds.internal_hz)
-        .map_err(|e| CharacteriseError::Input(e.to_string()))?;
+        .map_err(|e| ReferenceError::Input(e.to_string()))?;
     let mut out = Vec::with_capacity(n);
     for step in 0..total {
         let t = series.start_s + (step as f64 - preroll as f64) / ds.internal_hz;
@@ -287,4 +303,71 @@ pub fn harmonic_fit(
         columns.push(s);
     }
     lsq(&columns, values)
+}
+
+/// What a table drive does to one channel's reading, noise-free: the
+/// amplitude of its fundamental and the largest swing about its mean, over
+/// one cycle of a pure sine of the table angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveProbe {
+    pub fundamental: f64,
+    pub swing: f64,
+    pub mean: f64,
+}
+
+impl DriveProbe {
+    /// The drive moves the reading, and mostly at its own frequency (a
+    /// down accelerometer on the pitching table sees −g cos φ, twice the
+    /// drive's frequency, a yaw gyro there nothing): half the swing or more
+    /// in the fundamental, and a fundamental above rounding (1e-6 of the
+    /// reading's size).
+    pub fn excited(&self) -> bool {
+        self.fundamental >= 0.5 * self.swing
+            && self.fundamental > 1e-6 * (self.mean.abs() + self.swing)
+    }
+}
+
+/// Drives `table` at `freq_hz`, ±`amplitude_deg`, with the arm still, and
+/// reads `ch` (its nominal axis) through the rig's geometry: whether the
+/// sweep can measure the channel there, decided before any trial runs.
+pub fn drive_probe(
+    sensor: &SensorDef,
+    ch: &ChannelDef,
+    table: TableKind,
+    freq_hz: f64,
+    amplitude_deg: f64,
+) -> DriveProbe {
+    const STEPS: usize = 64;
+    let angle = TableAngle {
+        freq_hz,
+        c0: 0.0,
+        cos: vec![0.0; TABLE_HARMONICS],
+        sin: (0..TABLE_HARMONICS)
+            .map(|k| {
+                if k == 0 {
+                    amplitude_deg.to_radians()
+                } else {
+                    0.0
+                }
+            })
+            .collect(),
+        relative_error: 0.0,
+    };
+    let model = RigModel::with_angle(table, 0.0, angle, sensor);
+    let axis = ch.axis[crate::rig::sensor_file::column(table)];
+    let values: Vec<f64> = (0..STEPS)
+        .map(|k| sensed(ch, &axis, &model.state(k as f64 / (STEPS as f64 * freq_hz))))
+        .collect();
+    let mean = values.iter().sum::<f64>() / STEPS as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (k, v) in values.iter().enumerate() {
+        let a = TAU * k as f64 / STEPS as f64;
+        re += (v - mean) * a.cos();
+        im += (v - mean) * a.sin();
+    }
+    DriveProbe {
+        fundamental: 2.0 * re.hypot(im) / STEPS as f64,
+        swing: values.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max),
+        mean,
+    }
 }

@@ -5,7 +5,7 @@
 //! `[spec]`, `[data_system]` and the channels' calibrations only; never
 //! `[sensor]` (the sensor's true constants) and never `truth.csv`.
 
-use super::options::CharacteriseError;
+use super::ReferenceError;
 use crate::rig::calibration::Calibration;
 use crate::rig::channel::Recording as ChannelRecording;
 use crate::rig::{SensorDef, TableKind, Trial};
@@ -70,7 +70,7 @@ impl Recording {
         name: &str,
         trial: &Trial,
         sensor: &SensorDef,
-    ) -> Result<Self, CharacteriseError> {
+    ) -> Result<Self, ReferenceError> {
         let toml = trial.trial_toml()?;
         let mg2 = |file: &str| -> Result<Vec<i16>, String> {
             trial
@@ -84,11 +84,11 @@ impl Recording {
                 .map(str::to_string)
                 .ok_or_else(|| format!("trial {name} has no {file}"))
         };
-        Self::build(name, &toml, sensor, &mg2, &log).map_err(CharacteriseError::Trial)
+        Self::build(name, &toml, sensor, &mg2, &log).map_err(ReferenceError::Trial)
     }
 
     /// A trial folder on disk.
-    pub fn read(dir: &Path, sensor: &SensorDef) -> Result<Self, CharacteriseError> {
+    pub fn read(dir: &Path, sensor: &SensorDef) -> Result<Self, ReferenceError> {
         let name = dir.display().to_string();
         let toml = crate::io::open::read_text(&dir.join("trial.toml"), 1 << 24)?;
         let mg2 = |file: &str| -> Result<Vec<i16>, String> {
@@ -97,7 +97,7 @@ impl Recording {
         let log = |file: &str| -> Result<String, String> {
             crate::io::open::read_text(&dir.join(file), MAX_TEXT_BYTES).map_err(|e| e.to_string())
         };
-        Self::build(&name, &toml, sensor, &mg2, &log).map_err(CharacteriseError::Trial)
+        Self::build(&name, &toml, sensor, &mg2, &log).map_err(ReferenceError::Trial)
     }
 
     fn build(
@@ -196,7 +196,7 @@ impl Recording {
         }
         if arm_hz != 0.0 {
             return Err(format!(
-                "{name}: the arm turns (arm_hz = {arm_hz}); the characterisation takes table sweeps and static records with the arm still"
+                "{name}: the arm turns (arm_hz = {arm_hz}); what a channel should read is computed from the encoders with the arm still (table sweeps and static records)"
             ));
         }
         let mut sorted = theta.clone();
