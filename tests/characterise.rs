@@ -553,3 +553,43 @@ fn the_sheet_renders_in_a_headless_browser() {
         "only {inked} inked rows below the table: the figures did not draw"
     );
 }
+
+/// The memo's Table 1 is not any one oscillator's to its printed two
+/// decimals: over f0 0.2-1.2 Hz and decay 0.5-8 1/s, Eqs. 12 and 13 miss
+/// one of its six numbers by more than 0.0075 everywhere (the best, near
+/// 0.46 Hz and 3.1 1/s, by 0.0079), so no sheet of an Eq. 12 sensor can
+/// reproduce it within ±0.005 and the test above holds 0.02 (the twin's
+/// 0.5 Hz and 3.6 1/s miss by 0.015 in gain and 0.016 s in delay).
+#[test]
+fn no_oscillator_reproduces_table_1_to_its_printed_precision() {
+    let table = magic::memo::sensors::SCHAEVITZ_TABLE_1;
+    let worst = |f0: f64, z: f64| {
+        let w0 = 2.0 * PI * f0;
+        table
+            .iter()
+            .map(|&(f, g, d, _)| {
+                let w = 2.0 * PI * f;
+                let gain = w0 * w0 / ((w0 * w0 - w * w).powi(2) + (2.0 * z * w).powi(2)).sqrt();
+                let delay = (2.0 * z * w).atan2(w0 * w0 - w * w) / w;
+                (gain - g).abs().max((delay - d).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    let mut best = (f64::INFINITY, 0.0, 0.0);
+    for i in 0..=500 {
+        for j in 0..=375 {
+            let (f0, z) = (0.2 + 0.002 * i as f64, 0.5 + 0.02 * j as f64);
+            let e = worst(f0, z);
+            if e < best.0 {
+                best = (e, f0, z);
+            }
+        }
+    }
+    assert!(best.0 > 0.0075 && best.0 < 0.0085, "{best:?}");
+    assert!(
+        (best.1 - 0.464).abs() < 0.01 && (best.2 - 3.12).abs() < 0.1,
+        "{best:?}"
+    );
+    let twin = worst(0.5, 3.6);
+    assert!(twin > 0.005 && twin < 0.02, "{twin}");
+}
