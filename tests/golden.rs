@@ -914,3 +914,56 @@ fn golden_time_plots_draw_the_frames_they_name() {
         );
     }
 }
+
+/// A peak's name stays inside the frame: at the top edge (Fig. 20's ν) it
+/// goes beside the peak, on the right, and a note placed `left_of` (Fig.
+/// 20's ω, with the magnification boundary just right of it) ends left of
+/// its point. Checked on the pixels: the note is the only black drawn
+/// inside the frame (the series is red), the frame line itself excepted.
+#[test]
+fn a_note_with_no_room_above_goes_beside_its_point_inside_the_frame() {
+    use magic::plot::{Note, Rgb, Series};
+    let x: Vec<f64> = (0..=100).map(f64::from).collect();
+    let y: Vec<f64> = x
+        .iter()
+        .map(|v| 1.0 - ((v - 50.0) / 50.0).powi(2))
+        .collect();
+    for (note, right_of_point) in [
+        (Note::new(50.0, 1.0, "peak"), true),
+        (Note::new(50.0, 1.0, "peak").left_of(), false),
+    ] {
+        let mut series = Series::line("curve", x.clone(), y.clone());
+        series.color = Rgb(255, 0, 0);
+        // The peak 0.5 % of the span below the frame's top: no room above.
+        let mut f = Figure::new("").with_series(series).y_range(0.0, 1.005);
+        f.show_legend = false;
+        f.push_note(note);
+        let (pixels, layout) = f.render_rgb_with_layout().unwrap();
+        let width = f.width as i32;
+        let dark = |x: i32, y: i32| {
+            let i = 3 * (y * width + x) as usize;
+            pixels[i] < 100 && pixels[i + 1] < 100 && pixels[i + 2] < 100
+        };
+        // The point's column: x = 50 of an axis from about 0 to 100.
+        let (x0, x1) = (layout.plot_x.start, layout.plot_x.end);
+        let point_px = x0 + (x1 - x0) / 2;
+        let inner_x = x0 + 3..x1 - 3;
+        let inner_y = layout.plot_y.start + 3..layout.plot_y.end - 3;
+        let inside: Vec<(i32, i32)> = inner_y
+            .clone()
+            .flat_map(|py| inner_x.clone().map(move |px| (px, py)))
+            .filter(|&(px, py)| dark(px, py))
+            .collect();
+        assert!(!inside.is_empty(), "the note is drawn inside the frame");
+        let wrong_side = inside
+            .iter()
+            .filter(|(px, _)| (*px > point_px) != right_of_point)
+            .count();
+        assert_eq!(wrong_side, 0, "every text pixel on its side of the point");
+        let above: usize = (0..layout.plot_y.start - 1)
+            .flat_map(|py| inner_x.clone().map(move |px| (px, py)))
+            .filter(|&(px, py)| dark(px, py))
+            .count();
+        assert_eq!(above, 0, "nothing drawn above the frame");
+    }
+}

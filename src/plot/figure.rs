@@ -215,6 +215,20 @@ pub struct Note {
     pub text: String,
     /// Stacked panel, 0 = top.
     pub panel: usize,
+    /// Where the text sits relative to its point.
+    pub place: NotePlace,
+}
+
+/// Where a note's text sits relative to its point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NotePlace {
+    /// Centred above the point (a peak's name); beside it, on the right,
+    /// when there is no room above it inside the frame.
+    #[default]
+    Above,
+    /// Ending just left of the point, level with it: for a point with a
+    /// line or a boundary just to its right.
+    Left,
 }
 
 impl Note {
@@ -224,7 +238,14 @@ impl Note {
             y,
             text: text.into(),
             panel: 0,
+            place: NotePlace::Above,
         }
+    }
+
+    /// The note with its text left of the point.
+    pub fn left_of(mut self) -> Self {
+        self.place = NotePlace::Left;
+        self
     }
 }
 

@@ -22,8 +22,8 @@ pub use axis::format_tick;
 pub use bode::{BodeData, BodeReference, BODE_SIZE, BODE_SIZE_WITH_DELAY};
 pub use error::PlotError;
 pub use figure::{
-    cycle_colour, named_colour, Axis, AxisSide, DelayBar, Figure, Note, RefLine, Rgb, Scale,
-    Series, Style, COLOUR_NAMES, DEFAULT_SIZE, MAX_PANELS, NAMED_COLOURS, SIZE_LIMITS,
+    cycle_colour, named_colour, Axis, AxisSide, DelayBar, Figure, Note, NotePlace, RefLine, Rgb,
+    Scale, Series, Style, COLOUR_NAMES, DEFAULT_SIZE, MAX_PANELS, NAMED_COLOURS, SIZE_LIMITS,
 };
 pub use font::{ensure_font_registered, FONT_FAMILY};
 pub use output::{check_scale, text_image, Format, BASE_DPI, SCALE_LIMITS, TEXT_IMAGE_MARGIN};

@@ -411,8 +411,23 @@ fn draw_chart<DB: DrawingBackend>(
         if !(axes.x.lo..=axes.x.hi).contains(&x) || !(axes.left.lo..=axes.left.hi).contains(&y) {
             continue;
         }
-        let text = style::text(style::LEGEND_PX).pos(Pos::new(HPos::Center, VPos::Bottom));
-        let note = EmptyElement::at((x, y)) + Text::new(n.text.clone(), (0, -4), text);
+        // The point's row in pixels, to see whether the text fits above it.
+        let span = (axes.left.hi - axes.left.lo).max(f64::MIN_POSITIVE);
+        let rows = f64::from(plot_y.end - plot_y.start);
+        let row = (axes.left.hi - y) / span * rows;
+        let room_above = row >= style::LEGEND_PX + 6.0;
+        // Beside the point, the text is level with it, moved down just
+        // enough to keep its top inside the frame.
+        let down = (style::LEGEND_PX / 2.0 + 2.0 - row).max(0.0).ceil() as i32;
+        let (pos, offset) = match n.place {
+            super::NotePlace::Above if room_above => {
+                (Pos::new(HPos::Center, VPos::Bottom), (0, -4))
+            }
+            super::NotePlace::Above => (Pos::new(HPos::Left, VPos::Center), (8, down)),
+            super::NotePlace::Left => (Pos::new(HPos::Right, VPos::Center), (-8, down)),
+        };
+        let text = style::text(style::LEGEND_PX).pos(pos);
+        let note = EmptyElement::at((x, y)) + Text::new(n.text.clone(), offset, text);
         chart
             .draw_series(std::iter::once(note))
             .map_err(PlotError::draw)?;

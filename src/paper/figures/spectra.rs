@@ -233,7 +233,8 @@ pub(super) fn figure_20(
                 fr,
                 pr,
             ));
-        fig.push_note(Note::new(w_hz, at_w, format!("ω {:.2} °/s", at_arm.amp)));
+        // Left of the peak: the magnification's boundary runs just right of it.
+        fig.push_note(Note::new(w_hz, at_w, format!("ω {:.2} °/s", at_arm.amp)).left_of());
         // The acceleration in a panel of its own: on one log axis with the
         // rate its ω peak sat under the rate's, unlabelled.
         fig.select_panel(1);
