@@ -396,12 +396,14 @@ fn draw_chart<DB: DrawingBackend>(
         };
         draw_on!(b.side, LineSeries::new([(x0, y), (x1, y)], stroke));
         draw_on!(b.side, [cap(x0), cap(x1)]);
+        // The label on a white box: it sits over the data (Fig. 24's
+        // triangles), and must stay legible there.
+        let top = -style::BAR_CAP_PX - style::LEGEND_PX as i32 - 4;
+        let (w, h) = super::text::TextLine::new(&b.label, style::LEGEND_PX).box_size();
+        let (w, h) = (w as i32, h as i32);
         let label = EmptyElement::at((x0, y))
-            + Text::new(
-                b.label.clone(),
-                (0, -style::BAR_CAP_PX - style::LEGEND_PX as i32 - 4),
-                style::text(style::LEGEND_PX),
-            );
+            + Rectangle::new([(-3, top - 1), (w + 3, top + h + 1)], WHITE.filled())
+            + Text::new(b.label.clone(), (0, top), style::text(style::LEGEND_PX));
         draw_on!(b.side, std::iter::once(label));
     }
 
