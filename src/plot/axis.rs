@@ -138,6 +138,14 @@ fn widen_if_flat(min: f64, max: f64) -> (f64, f64) {
     }
 }
 
+/// The range a linear y axis takes on its own for `values` (their span,
+/// widened if flat, plus the automatic margin): for a figure that must know
+/// its frame's edges, e.g. to draw a line from edge to edge.
+pub(crate) fn auto_linear_y_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (min, max) = min_max(values.filter(|v| v.is_finite()))?;
+    Some(with_margin(widen_if_flat(min, max), AUTO_MARGIN_Y))
+}
+
 fn with_margin((lo, hi): (f64, f64), margin: f64) -> (f64, f64) {
     let pad = (hi - lo) * margin;
     (lo - pad, hi + pad)
@@ -188,8 +196,12 @@ fn decimals_for(step: f64) -> usize {
     base + usize::from(needs_extra_digit(step))
 }
 
-/// 2.5 x 10^k needs one digit more than its power of ten.
+/// 2.5 x 10^k needs one digit more than its power of ten, below 10 (25
+/// and 250 are whole numbers).
 fn needs_extra_digit(step: f64) -> bool {
+    if step.log10().floor() >= 1.0 {
+        return false;
+    }
     let mantissa = step / 10f64.powf(step.log10().floor());
     (mantissa - mantissa.round()).abs() > 1e-6
 }
@@ -278,6 +290,11 @@ mod tests {
         assert_eq!(format_tick(-1e-17, 0.1, 1.0), "0");
         assert_eq!(format_tick(3.0000000000000004e-5, 1e-5, 5e-5), "3e-5");
         assert_eq!(format_tick(2.5e5, 5e4, 5e5), "2.5e5");
+        // A step of 25 or 250 is whole: no ".0" (a Bode phase axis).
+        assert_eq!(format_tick(-25.0, 25.0, 150.0), "-25");
+        assert_eq!(format_tick(-150.0, 25.0, 150.0), "-150");
+        assert_eq!(format_tick(750.0, 250.0, 1000.0), "750");
+        assert_eq!(format_tick(7.5, 2.5, 10.0), "7.5");
     }
 
     #[test]

@@ -113,7 +113,11 @@ impl BodeData {
                 }
             }
             if let Some((f, label)) = &self.marker {
-                let (lo, hi) = span(all.iter());
+                // The panel's own automatic range, fixed, so that the line
+                // runs from the frame's bottom edge to its top.
+                let (lo, hi) = super::axis::auto_linear_y_range(all.iter().copied())
+                    .unwrap_or_else(|| span(all.iter()));
+                fig.set_y_range(Some((lo, hi)));
                 fig.push_series(Series::dashed(label.clone(), vec![*f, *f], vec![lo, hi]));
             }
             fig
@@ -267,6 +271,25 @@ mod tests {
             fig.validate().unwrap();
         }
         assert_eq!(panels[0].height + panels[1].height, BODE_SIZE.1);
+    }
+
+    /// The Nyquist line runs from the frame's bottom edge to its top: its
+    /// ends are the panel's y range, which holds every value drawn with the
+    /// automatic margin (8 % of the span each side).
+    #[test]
+    fn the_marker_line_spans_its_panel_from_edge_to_edge() {
+        for fig in data().panels() {
+            let line = fig.series.last().unwrap();
+            assert_eq!(line.x, [1.5, 1.5]);
+            let (lo, hi) = fig.y_left.range.expect("the panel's range is fixed");
+            assert_eq!(line.y, [lo, hi]);
+            let values: Vec<f64> = fig.series[..2].iter().flat_map(|s| s.y.clone()).collect();
+            let (min, max) = values
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(*v), h.max(*v)));
+            let pad = 0.08 * (max - min);
+            assert!((lo - (min - pad)).abs() < 1e-12 && (hi - (max + pad)).abs() < 1e-12);
+        }
     }
 
     #[test]
