@@ -521,56 +521,6 @@ pub fn interp_within(
     Ok(out)
 }
 
-/// Linear interpolation through irregular knots (`xs` strictly
-/// increasing, `ys` as many) at the points `at`, as `numpy.interp` within
-/// the knots; a point outside them (beyond 1e-9 of the span) is an error
-/// giving its index. Each target's interval is found by bisection.
-pub fn interp_knots(
-    xs: &[f64],
-    ys: &[f64],
-    at: &[f64],
-    budget: &Budget,
-) -> Result<Vec<f64>, DspError> {
-    let n = xs.len();
-    if n < 2 || ys.len() != n {
-        return Err(DspError::Argument(format!(
-            "the knots need at least 2 x values and as many values, found {} and {}",
-            n,
-            ys.len()
-        )));
-    }
-    if let Some(i) = (1..n).find(|&i| xs[i] <= xs[i - 1]) {
-        return Err(DspError::Argument(format!(
-            "the knot x values must increase: point {} (x = {}) does not follow point {} (x = {})",
-            i + 1,
-            xs[i],
-            i,
-            xs[i - 1]
-        )));
-    }
-    check_f64(budget, "the interpolation", at.len() as u128)?;
-    let slack = 1e-9 * (xs[n - 1] - xs[0]);
-    let mut meter = budget.meter();
-    let mut out = Vec::with_capacity(at.len());
-    for (k, &x) in at.iter().enumerate() {
-        meter.tick(4)?;
-        if !(x >= xs[0] - slack && x <= xs[n - 1] + slack) {
-            return Err(DspError::Argument(format!(
-                "point {} (x = {x}) lies outside the knots' x range {} … {}",
-                k + 1,
-                xs[0],
-                xs[n - 1]
-            )));
-        }
-        let x = x.clamp(xs[0], xs[n - 1]);
-        let i = xs.partition_point(|&v| v <= x).clamp(1, n - 1) - 1;
-        let (x0, x1) = (xs[i], xs[i + 1]);
-        let t = (x - x0) / (x1 - x0);
-        out.push(ys[i] + t * (ys[i + 1] - ys[i]));
-    }
-    Ok(out)
-}
-
 /// Second derivatives (per sample²) of the not-a-knot cubic spline through
 /// `y` at unit spacing; `y.len() ≥ 4`.
 fn spline_second_derivatives(y: &[f64]) -> Vec<f64> {

@@ -21,6 +21,7 @@ pub mod kinematics;
 pub mod platform;
 pub mod record;
 pub mod rotation;
+pub mod sensor_constants;
 pub mod sensor_file;
 pub mod sensors;
 pub mod simulate;
