@@ -344,8 +344,9 @@ fn lock_file(
     wait: bool,
 ) -> Result<std::fs::File, BatchError> {
     let path = out_dir.join(name);
-    // sandbox-ok: the batch's own lock file in the output folder the user
-    // named, never a script's input or output; it holds no data.
+    // The batch's own lock file in the output folder the user named, never
+    // a script's input or output; it holds no data.
+    // sandbox-ok: the batch's lock file, not a script's data (see above)
     let file = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)

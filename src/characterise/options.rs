@@ -62,6 +62,10 @@ pub enum CharacteriseError {
     Io(#[from] crate::io::IoError),
     #[error("{0}")]
     Budget(#[from] crate::budget::BudgetError),
+    /// What a channel should read could not be had (its message names the
+    /// trial or the file).
+    #[error(transparent)]
+    Reference(#[from] crate::reference::ReferenceError),
     #[error("{0}")]
     Lock(#[from] crate::batch::BatchError),
     #[error("{0}")]
@@ -96,18 +100,6 @@ impl Programme {
             sweep_hz: vec![0.02, 0.05, 0.11, 0.21, 0.31, 0.5, 0.8, 1.2],
             sweep_points: 2048,
             amplitude_deg: 20.0,
-        }
-    }
-}
-
-impl From<crate::reference::ReferenceError> for CharacteriseError {
-    fn from(e: crate::reference::ReferenceError) -> Self {
-        use crate::reference::ReferenceError as R;
-        match e {
-            R::Input(m) => CharacteriseError::Input(m),
-            R::Trial(m) => CharacteriseError::Trial(m),
-            R::Rig(e) => CharacteriseError::Rig(e),
-            R::Io(e) => CharacteriseError::Io(e),
         }
     }
 }
